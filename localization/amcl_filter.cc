@@ -213,10 +213,10 @@ void Amcl::Resample() {
   // The draws, in random order (a partial Fisher-Yates shuffle), fill the new set until the
   // KLD bound for the bins occupied so far is met (table 8.4); each slot is instead a random
   // pose with probability p_inject (Algorithm 1 lines 12-13).
-  kld_bins_.Reset(max_n);
+  FastRng order(rng_.Bits(), 0x5eed);
+  kld_bins_.Reset();
   injected_poses_.clear();
-  int occupied_bins = 0;
-  int limit = KldSampleLimit(occupied_bins, kld_);
+  int limit = KldSampleLimit(0, kld_);
   size_t m = 0, drawn = 0;
   while (m < max_n) {
     uint64_t bin;
@@ -228,19 +228,19 @@ void Amcl::Resample() {
       bin = PoseBin(static_cast<float>(stored.x), static_cast<float>(stored.y),
                     static_cast<float>(stored.yaw_rad));
     } else {
-      const size_t pick = drawn + static_cast<size_t>(rng_.UniformInt(max_n - drawn));
+      // Uniform in [drawn, max_n) by Lemire's multiply-shift on 32 random bits.
+      const uint64_t range = max_n - drawn;
+      const size_t pick = drawn + static_cast<size_t>(((order.Bits() >> 32) * range) >> 32);
       std::swap(draws_[drawn], draws_[pick]);
       bin = source_bin_[draws_[drawn]];  // lines 15-16
       ++drawn;
     }
-    bool new_bin;
-    kld_bins_.Insert(bin, &new_bin);
-    occupied_bins += new_bin ? 1 : 0;
+    kld_bins_.Insert(bin);
     ++m;
     // The bound only grows with the number of bins, so a stale bound that m has not reached
     // yet is not reached by the current one either: recompute only when m catches up.
     if (m >= static_cast<size_t>(limit)) {
-      limit = KldSampleLimit(occupied_bins, kld_);
+      limit = KldSampleLimit(static_cast<int>(kld_bins_.size()), kld_);
       if (m >= static_cast<size_t>(limit)) break;
     }
   }

@@ -158,12 +158,12 @@ class Amcl {
 
   ParticleSet particles_, next_;
   std::vector<float> log_likelihood_;
-  std::vector<uint32_t> draws_;          // systematic draws (indices), then their order
-  std::vector<uint32_t> copies_;         // copies of each particle in the new set
-  std::vector<uint64_t> source_bin_;     // histogram bin of each particle
+  std::vector<uint32_t> draws_;       // systematic draws (particle indices), then in random order
+  std::vector<uint32_t> copies_;      // copies of each particle in the new set
+  std::vector<uint64_t> source_bin_;  // histogram bin of each particle
   std::vector<Pose2> injected_poses_;
   ScanBeams beams_;
-  BinTable kld_bins_;
+  BinSet kld_bins_;  // bins occupied by the new set (KLD's k)
   ParticleClusterer clusterer_;
   std::vector<ParticleCluster> clusters_;
 

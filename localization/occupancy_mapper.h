@@ -5,7 +5,7 @@
 // values: l_hit for the cell a beam ends in, l_miss for the cells the beam crosses before it
 // (the prior l_0 = 0, p = 0.5, so PR's "- l_0" vanishes). Log-odds are clamped to
 // [logit(p_min), logit(p_max)] so that a cell can change its mind (OctoMap's clamping
-// policy, Hornung et al. 2013, section 3.2).
+// policy, Hornung et al. 2013).
 //
 // Per scan, every cell is updated at most once and a hit takes precedence over a miss: the
 // many beams of one scan that cross the cells next to the sensor are one observation of
@@ -15,11 +15,11 @@
 // Beams, in the LaserScan conventions (REP 117):
 //   finite, in [range_min_m, range_max_m)  free cells along the ray, a hit at its end point;
 //                                          a range above max_range_m is cut there, no hit;
-//   +inf (no return)                       free cells up to min(no_return_clear_m,
+//   +inf, or >= range_max_m (no return)    free cells up to min(no_return_clear_m,
 //                                          range_max_m), no hit;
 //   NaN (dropout), -inf (below range_min)  skipped.
 // Rays are traced with Bresenham's line algorithm between the laser's cell and the end
-// cell (the end cell excluded from the free cells).
+// cell; the end cell of a hit is occupied, that of a cut or no-return ray free.
 //
 // Cells lie on a fixed lattice, lattice_origin + resolution_m * (i, j), so a grid that grows
 // keeps every cell where it was, and a map built on a reference grid's origin lines up with
@@ -43,7 +43,7 @@ struct OccupancyMapperParams {
   // Cells are aligned to this point (e.g. the origin of a reference grid to compare with).
   Vec2 lattice_origin{0.0, 0.0};
   // Inverse sensor model: OctoMap's defaults (Hornung et al. 2013; octomap_server prob_hit
-  // 0.7, prob_miss 0.4, clamping thresholds 0.12 and 0.97). One hit makes a cell occupied for
+  // 0.7, prob_miss 0.4, clamping thresholds 0.1192 and 0.971, rounded). One hit makes a cell occupied for
   // map_server (> 0.65), four misses make it free (< 0.196).
   double p_hit = 0.7;
   double p_miss = 0.4;

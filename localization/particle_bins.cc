@@ -46,4 +46,41 @@ void BinTable::Grow() {
   }
 }
 
+void BinSet::Reset() {
+  constexpr uint64_t kStamps = uint64_t{1} << (64 - kColumnKeyBits);
+  if (slots_.empty()) {
+    slots_.assign(256, Slot{});
+    mask_ = slots_.size() - 1;
+    shift_ = 64 - std::countr_zero(slots_.size());
+  }
+  if (++stamp_ == kStamps) {
+    std::fill(slots_.begin(), slots_.end(), Slot{});
+    stamp_ = 1;
+  }
+  stamp_bits_ = stamp_ << kColumnKeyBits;
+  bins_ = 0;
+  columns_ = 0;
+}
+
+void BinSet::Grow() {
+  std::vector<Slot> old;
+  old.swap(slots_);
+  slots_.assign(2 * old.size(), Slot{});
+  mask_ = slots_.size() - 1;
+  shift_ = 64 - std::countr_zero(slots_.size());
+  const uint64_t new_bits = uint64_t{1} << kColumnKeyBits;  // stamp 1
+  for (const Slot& o : old) {
+    if ((o.word & kStampMask) != stamp_bits_) continue;  // not of the current generation
+    const uint64_t column_key = o.word & ~kStampMask;
+    for (size_t i = Home(column_key);; i = (i + 1) & mask_) {
+      if (slots_[i].word == 0) {
+        slots_[i] = {new_bits | column_key, o.yaw_mask};
+        break;
+      }
+    }
+  }
+  stamp_ = 1;
+  stamp_bits_ = new_bits;
+}
+
 }  // namespace semloc

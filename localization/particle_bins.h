@@ -1,8 +1,9 @@
 // The pose histogram of KLD-sampling and of the clustering of the estimate: bins of
 // 0.5 m x 0.5 m x 10 degrees, the sizes of ROS amcl's pf_kdtree (and of Fox 2003's
-// experiments). A bin is a packed 46-bit key; BinTable maps the occupied bins to dense ids in
-// an open-addressing hash table that is cleared in O(1) by a generation stamp, so a filter
-// step allocates nothing once the table has grown to the particle count.
+// experiments). A bin is a packed 46-bit key. BinTable maps the occupied bins to dense ids
+// (for clustering), BinSet only counts them (for KLD-sampling); both are open-addressing hash
+// tables over the bins' xy columns, cleared in O(1) by a generation stamp, so a filter step
+// allocates nothing once they have grown to the belief's size.
 #pragma once
 
 #include <cmath>
@@ -155,6 +156,59 @@ class BinTable {
   std::vector<int32_t> column_bins_;    // bin id by (column id, yaw); valid where masked
   std::vector<int32_t> bin_column_;     // by bin id
   std::vector<uint8_t> bin_yaw_;        // by bin id
+};
+
+// The set of occupied bins alone, for KLD-sampling's count k: the same column hash table,
+// with the column's yaw mask inside its slot, so one probe answers "is this bin new?".
+class BinSet {
+ public:
+  // Empties the set (O(1); the storage only grows).
+  void Reset();
+  // Adds the bin; true when it was not in the set yet.
+  bool Insert(uint64_t key) {
+    const uint64_t column_key = key >> kYawBits;
+    const uint64_t bit = uint64_t{1} << (key & kYawMask);
+    const uint64_t tagged = stamp_bits_ | column_key;
+    for (size_t i = Home(column_key);; i = (i + 1) & mask_) {
+      Slot& slot = slots_[i];
+      if (slot.word == tagged) {
+        if (slot.yaw_mask & bit) return false;
+        slot.yaw_mask |= bit;
+        ++bins_;
+        return true;
+      }
+      if ((slot.word & kStampMask) != stamp_bits_) {
+        slot = {tagged, bit};
+        ++bins_;
+        if (4 * ++columns_ > slots_.size()) Grow();
+        return true;
+      }
+    }
+  }
+  size_t size() const { return bins_; }
+
+ private:
+  static constexpr int kYawBits = 6;
+  static constexpr uint64_t kYawMask = (uint64_t{1} << kYawBits) - 1;
+  static constexpr int kColumnKeyBits = kBinKeyBits - kYawBits;
+  static constexpr uint64_t kStampMask = ~((uint64_t{1} << kColumnKeyBits) - 1);
+  struct Slot {
+    uint64_t word = 0;      // stamp << 40 | column key; stamp 0: never used
+    uint64_t yaw_mask = 0;  // occupied yaw bins of the column
+  };
+  size_t Home(uint64_t column_key) const {
+    return static_cast<size_t>(((column_key ^ (column_key >> 19)) * 0x9E3779B97F4A7C15ull) >>
+                               shift_);
+  }
+  void Grow();
+
+  std::vector<Slot> slots_;
+  uint64_t stamp_ = 0;
+  uint64_t stamp_bits_ = 0;
+  int shift_ = 64;
+  size_t mask_ = 0;
+  size_t bins_ = 0;
+  size_t columns_ = 0;
 };
 
 }  // namespace semloc

@@ -71,12 +71,13 @@ void ParticleClusterer::Cluster(const ParticleSet& particles,
   parent_.resize(static_cast<size_t>(nbins));
   std::iota(parent_.begin(), parent_.end(), 0);
   tree_size_.assign(static_cast<size_t>(nbins), 1);
-  const auto unite = [&](int32_t a, int32_t b) {  // union by size keeps the trees shallow
-    int32_t ra = Root(a), rb = Root(b);
-    if (ra == rb) return;
+  // Joins the trees of roots ra and rb (union by size keeps them shallow); the new root.
+  const auto link = [&](int32_t ra, int32_t rb) {
+    if (ra == rb) return ra;
     if (tree_size_[static_cast<size_t>(ra)] < tree_size_[static_cast<size_t>(rb)]) std::swap(ra, rb);
     parent_[static_cast<size_t>(rb)] = ra;
     tree_size_[static_cast<size_t>(ra)] += tree_size_[static_cast<size_t>(rb)];
+    return ra;
   };
   // Union touching core bins, column by column. Adjacency is symmetric, so the yaw
   // neighbour above within the column and the four columns "after" this one (in x, then y
@@ -88,7 +89,9 @@ void ParticleClusterer::Cluster(const ParticleSet& particles,
     for (uint64_t m = core; m; m &= m - 1) {
       const int yaw = std::countr_zero(m);
       const int up = yaw + 1 == kYawBins ? 0 : yaw + 1;
-      if ((core >> up) & 1u) unite(bins_.ColumnBin(c, yaw), bins_.ColumnBin(c, up));
+      if ((core >> up) & 1u) {
+        link(Root(bins_.ColumnBin(c, yaw)), Root(bins_.ColumnBin(c, up)));
+      }
     }
     const BinIndex k = bins_.ColumnIndex(c);
     for (const auto& d : kForward) {
@@ -98,8 +101,9 @@ void ParticleClusterer::Cluster(const ParticleSet& particles,
       if (!core2) continue;
       for (uint64_t m = core; m; m &= m - 1) {
         const int yaw = std::countr_zero(m);
+        int32_t root = Root(bins_.ColumnBin(c, yaw));
         for (uint64_t t = core2 & YawNeighbourhood(yaw); t; t &= t - 1) {
-          unite(bins_.ColumnBin(c, yaw), bins_.ColumnBin(c2, std::countr_zero(t)));
+          root = link(root, Root(bins_.ColumnBin(c2, std::countr_zero(t))));
         }
       }
     }

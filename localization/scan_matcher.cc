@@ -302,6 +302,7 @@ ScanMatchResult ScanMatcher::Match(const LaserScan& scan, const Pose2& guess) {
       }
     }
   }
+  if (!(best > 0.0f)) return result;  // no end point near any obstacle: keep the guess
   result.correlative_pose = {guess.x + best_c.dx * resolution_m_,
                              guess.y + best_c.dy * resolution_m_,
                              NormalizeAngle(guess.yaw_rad + (best_c.angle - na) * step_rad)};
@@ -314,11 +315,21 @@ ScanMatchResult ScanMatcher::Match(const LaserScan& scan, const Pose2& guess) {
 
 void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
   const double inv_n = 1.0 / static_cast<double>(points_.size());
-  // The prior's weights, lowered by a Welsch kernel of how far stage 1 left the guess.
-  const Pose2 c = result->correlative_pose;
-  const double departure2 = (c.x - anchor.x) * (c.x - anchor.x) + (c.y - anchor.y) * (c.y - anchor.y);
-  const double trust = std::exp(-departure2 / (params_.gn_prior_radius_m * params_.gn_prior_radius_m));
-  const double wt = params_.gn_translation_weight * trust, wr = params_.gn_rotation_weight * trust;
+  // The prior q = w_t |t - t_g|^2 + w_r (theta - theta_g)^2 enters through the Welsch loss
+  // rho(q) = c (1 - exp(-q / c)), c = w_t r^2: quadratic near the guess, bounded beyond r, so
+  // a scan that puts the pose far from the guess is not pulled back. Iteratively reweighted:
+  // each Gauss-Newton step weighs the prior by rho'(q) = exp(-q / c). With w_t = 0 the prior
+  // is the plain quadratic w_r term.
+  const double wt = params_.gn_translation_weight, wr = params_.gn_rotation_weight;
+  const double c_welsch = wt * params_.gn_prior_radius_m * params_.gn_prior_radius_m;
+  auto prior_q = [&](const Pose2& p) {
+    const double dx = p.x - anchor.x, dy = p.y - anchor.y;
+    const double dr = NormalizeAngle(p.yaw_rad - anchor.yaw_rad);
+    return wt * (dx * dx + dy * dy) + wr * dr * dr;
+  };
+  auto prior_weight = [&](const Pose2& p) {
+    return c_welsch > 0.0 ? std::exp(-prior_q(p) / c_welsch) : 1.0;
+  };
   auto cost = [&](const Pose2& p) {
     double sum = 0.0;
     for (const Vec2& q : points_) {
@@ -326,9 +337,8 @@ void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
       const double r = 1.0 - FieldAndGradient(w.x, w.y, nullptr, nullptr);
       sum += r * r;
     }
-    const double dx = p.x - anchor.x, dy = p.y - anchor.y;
-    const double dr = NormalizeAngle(p.yaw_rad - anchor.yaw_rad);
-    return sum * inv_n + wt * (dx * dx + dy * dy) + wr * dr * dr;
+    const double q = prior_q(p);
+    return sum * inv_n + (c_welsch > 0.0 ? c_welsch * (1.0 - std::exp(-q / c_welsch)) : q);
   };
 
   // Gauss-Newton descent from `start`; returns the pose, its cost and the iterations.
@@ -357,12 +367,13 @@ void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
       }
       h *= inv_n;
       g *= inv_n;
-      h(0, 0) += wt;
-      h(1, 1) += wt;
-      h(2, 2) += wr;
-      g(0) += wt * (pose.x - anchor.x);
-      g(1) += wt * (pose.y - anchor.y);
-      g(2) += wr * NormalizeAngle(pose.yaw_rad - anchor.yaw_rad);
+      const double w = prior_weight(pose);
+      h(0, 0) += w * wt;
+      h(1, 1) += w * wt;
+      h(2, 2) += w * wr;
+      g(0) += w * wt * (pose.x - anchor.x);
+      g(1) += w * wt * (pose.y - anchor.y);
+      g(2) += w * wr * NormalizeAngle(pose.yaw_rad - anchor.yaw_rad);
       if (h.determinant() <= 1e-12) break;
       Eigen::Vector3d delta = -h.ldlt().solve(g);
       bool improved = false;

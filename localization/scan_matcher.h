@@ -28,13 +28,16 @@
 //     looked up among those nearest to the 3 x 3 cells around e), started at stage 1's pose,
 //     with a prior that pulls towards the guess as Cartographer's Ceres scan matcher does:
 //     minimise
-//        (1 / n) sum_i (1 - M(S_i(xi)))^2 + k (w_t |t - t_g|^2 + w_r (theta - theta_g)^2)
+//        (1 / n) sum_i (1 - M(S_i(xi)))^2 + rho(w_t |t - t_g|^2 + w_r (theta - theta_g)^2)
 //     over xi = (t, theta), S_i the end point i at pose xi, (t_g, theta_g) the guess. Wheel
 //     odometry is good in translation over one step and poor in yaw, so w_t is strong and w_r
 //     weak: along a bare corridor, which the scan does not constrain, the pose follows the
-//     odometry. k = exp(-d^2 / r^2) (a Welsch kernel) of stage 1's departure d from the guess:
-//     when the scan says the odometry is off by more than r (a wheel slipping on a wall), the
-//     prior lets go. Steps that do not lower the cost are halved, at most three times.
+//     odometry. rho(q) = c (1 - exp(-q / c)), c = w_t r^2, is the Welsch loss: quadratic
+//     within about r of the guess, bounded beyond, so that when the scan puts the pose
+//     farther than r from the guess (a wheel slipping on a wall) the odometry does not pull
+//     it back; it is minimised by iteratively reweighted Gauss-Newton (the prior weighed by
+//     rho'(q) = exp(-q / c) at each step). Steps that do not lower the cost are halved, at
+//     most three times.
 //
 // ScanMatchedMapping ties matcher and OccupancyMapper together, the "scan-matched" poses of
 // `semloc map build`: incremental scan-to-map matching (no loop closure), each scan matched
@@ -63,32 +66,33 @@ struct ScanMatcherParams {
   // (Olson 2009, section IV-A, steps by one cell there; a whole step left a one-step yaw
   // error that refinement did not always remove), never below this.
   double min_angular_step_rad = 0.005;
-  // Block size of the low-resolution field (Olson 2009 uses a low-resolution map 10x coarser;
-  // 4 fits a +-0.3 m window at 5 cm, 13 translations a side).
+  // Block size of the low-resolution table (Olson 2009, section IV-B): 4 cells cut the
+  // +-0.3 m window at 5 cm, 13 translations a side, into 4 x 4 blocks.
   int coarse_block_cells = 4;
-  // Likelihood field: sigma of the Gaussian. One cell at 5 cm: several times the LDS-01's
-  // 0.01 m range noise plus the spread of a cell's hits; 0.07 and 0.1 m cost map accuracy on
-  // the paper world (corners blur).
+  // Likelihood field: sigma of the Gaussian, one cell at 5 cm, several times the LDS-01's
+  // 0.01 m range noise. Chosen: 0.04 and 0.07 m gave worse maps of the paper and hotel worlds.
   double field_sigma_m = 0.05;
   // A map cell is an obstacle above this occupancy (ROS map_server occupied_thresh).
   double occupied_thresh = 0.65;
   // Beams used: finite returns up to max_range_m, every beam_stride-th.
   double max_range_m = 10.0;
   int beam_stride = 1;
-  // Prior on the distance from the guess, multiplying the correlative score.
+  // Prior on the departure from the guess, multiplying the correlative score: wide (chosen),
+  // only there to break the ties of a scan that does not constrain a direction.
   double prior_sigma_translation_m = 0.5;
   double prior_sigma_rotation_rad = 0.5;
-  // Gauss-Newton refinement.
+  // Gauss-Newton refinement (false: stage 1's pose is the result).
   bool refine = true;
-  int gn_max_iterations = 20;
+  int gn_max_iterations = 20;  // it converges in 2-12 from stage 1's pose
   // w_t per m^2: Cartographer's 2D translation_weight 10, squared (its residual is
   // weight * delta, its data term (1 / n) sum (1 - M)^2 like this one).
   double gn_translation_weight = 100.0;
-  // w_r per rad^2: weak (Cartographer uses 40^2), since the yaw is what the scan must fix;
-  // chosen on the paper world, where 10 already costs map accuracy.
+  // w_r per rad^2: weak (Cartographer uses 40^2), since the yaw is what the scan must fix.
+  // Chosen: 0.1 and 10 gave no better maps of the paper and hotel worlds.
   double gn_rotation_weight = 1.0;
-  // r of the prior's Welsch kernel: two cells.
-  double gn_prior_radius_m = 0.1;
+  // r of the prior's Welsch loss: one cell. (Two cells already pull a pose planted 0.18 m
+  // from its guess back by 1-3 cm; the maps of the paper world are as good with either.)
+  double gn_prior_radius_m = 0.05;
 };
 
 // Throws InputError naming `source` and the field for windows or sigmas that are not finite
@@ -178,6 +182,7 @@ struct ScanMatchedMappingParams {
   double min_travel_m = 0.1;
   double min_rotation_rad = 0.1;
   // A match scoring below this keeps the odometry guess (the map there is too thin to trust).
+  // Chosen: matches in mapped rooms score 0.85-0.95.
   double min_score = 0.2;
   // false: dead reckoning, every pose from odometry alone (the raw-odometry baseline).
   bool scan_matching = true;

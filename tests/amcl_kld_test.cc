@@ -86,6 +86,25 @@ TEST(AmclKld, BinsAreHalfMetreByTenDegreesAndWrapInYaw) {
   EXPECT_EQ(t.Find(PackBin(1, 2, 3)), -1);
 }
 
+TEST(AmclKld, BinSetCountsDistinctBins) {
+  BinSet set;
+  set.Reset();
+  EXPECT_TRUE(set.Insert(PackBin(0, 0, 0)));
+  EXPECT_FALSE(set.Insert(PackBin(0, 0, 0)));
+  EXPECT_TRUE(set.Insert(PackBin(0, 0, 35)));  // same column, other yaw
+  EXPECT_TRUE(set.Insert(PackBin(-1, 0, 0)));
+  EXPECT_EQ(set.size(), 3u);
+  // Growth keeps what is in the set.
+  for (int i = 0; i < 3000; ++i) set.Insert(PackBin(i % 97, i / 97, i % 36));
+  const size_t n = set.size();
+  EXPECT_FALSE(set.Insert(PackBin(0, 0, 35)));
+  EXPECT_FALSE(set.Insert(PackBin(5, 3, (3 * 97 + 5) % 36)));
+  EXPECT_EQ(set.size(), n);
+  set.Reset();
+  EXPECT_EQ(set.size(), 0u);
+  EXPECT_TRUE(set.Insert(PackBin(0, 0, 0)));
+}
+
 TEST(AmclKld, ParticleCountShrinksAfterConvergence) {
   using namespace amcl_testing;
   const TestWorld w = MakeTestWorld("office", 4, 0.0, 2);

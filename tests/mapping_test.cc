@@ -1,13 +1,11 @@
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -236,6 +234,114 @@ TEST(GridMetrics, SamplesTheBuiltGridAtReferenceCentres) {
   EXPECT_THROW(CompareGrids(OccupancyGrid(2, 2, 0.1, {}), ref), std::invalid_argument);
 }
 
+void PrintMetrics(const char* what, const GridMetrics& m) {
+  std::printf("%s: precision %.3f recall %.3f f1 %.3f iou %.3f (known %zu)\n", what,
+              m.occupied_precision, m.occupied_recall, m.occupied_f1, m.iou, m.known_cells);
+}
+
+// --- ScanMatcher on a known map ------------------------------------------------------------
+
+// A room whose walls run along cell centres of the 5 cm lattice at the origin, so that the
+// occupied cells' centres lie exactly on the surfaces, with a pillar, a partial wall and a
+// cabinet inside: every direction is constrained.
+struct Segment {
+  Vec2 a, b;
+};
+
+std::vector<Segment> KnownRoom() {
+  auto c = [](int k) { return (k + 0.5) * 0.05; };  // the centre of cell k
+  std::vector<Segment> s;
+  auto box = [&](int x0, int y0, int x1, int y1) {
+    s.push_back({{c(x0), c(y0)}, {c(x1), c(y0)}});
+    s.push_back({{c(x1), c(y0)}, {c(x1), c(y1)}});
+    s.push_back({{c(x1), c(y1)}, {c(x0), c(y1)}});
+    s.push_back({{c(x0), c(y1)}, {c(x0), c(y0)}});
+  };
+  box(10, 10, 120, 80);  // the room, 5.5 x 3.5 m
+  box(40, 30, 50, 40);   // pillar
+  box(20, 60, 30, 66);   // cabinet
+  s.push_back({{c(80), c(10)}, {c(80), c(40)}});  // partial wall
+  s.push_back({{c(80), c(40)}, {c(100), c(40)}});
+  return s;
+}
+
+OccupancyGrid KnownRoomGrid(const std::vector<Segment>& segments) {
+  OccupancyGrid grid(131, 91, 0.05, {0.0, 0.0, 0.0}, kCellUnknown);
+  for (int y = 10; y <= 80; ++y) {
+    for (int x = 10; x <= 120; ++x) grid.At(x, y) = kCellFree;
+  }
+  for (const Segment& seg : segments) {
+    const Vec2 d = seg.b - seg.a;
+    const int steps = static_cast<int>(std::lround(d.Norm() / 0.05));
+    for (int i = 0; i <= steps; ++i) {
+      const CellIndex cell = grid.WorldToCell(seg.a + d * (static_cast<double>(i) / steps));
+      grid.At(cell.x, cell.y) = kCellOccupied;
+    }
+  }
+  return grid;
+}
+
+// An LDS-01-like scan of the segments (360 beams, 0.12-3.5 m, 5 mm noise) from `base`.
+LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& base, Rng& rng) {
+  LaserScan scan;
+  scan.angle_increment_rad = 2.0 * M_PI / 360.0;
+  scan.range_min_m = 0.12;
+  scan.range_max_m = 3.5;
+  scan.sensor_pose = {-0.064, 0.0, 0.0};
+  const Pose2 laser = base.Compose(scan.sensor_pose);
+  for (int i = 0; i < 360; ++i) {
+    const double a = laser.yaw_rad + scan.BeamAngle(static_cast<size_t>(i));
+    const Vec2 dir{std::cos(a), std::sin(a)};
+    double best = std::numeric_limits<double>::infinity();
+    for (const Segment& seg : segments) {
+      // laser + t dir = seg.a + u (seg.b - seg.a), t > 0, u in [0, 1].
+      const Vec2 e = seg.b - seg.a, w = seg.a - laser.Position();
+      const double den = dir.Cross(e);
+      if (std::abs(den) < 1e-12) continue;
+      const double t = w.Cross(e) / den, u = w.Cross(dir) / den;
+      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+    }
+    const double r = best + rng.Normal(0.0, 0.005);
+    scan.ranges_m.push_back(r < scan.range_max_m ? static_cast<float>(r) : kInf);
+  }
+  return scan;
+}
+
+TEST(ScanMatcher, RecoversAPlantedOffsetOnAKnownMap) {
+  const std::vector<Segment> room = KnownRoom();
+  ScanMatcher matcher;
+  matcher.SetMap(KnownRoomGrid(room));
+  Rng rng(3);
+  const Pose2 planted{0.15, -0.1, 0.08};
+  const Pose2 poses[] = {{1.5, 1.2, 0.3}, {3.0, 3.0, -2.0}, {5.0, 3.2, 1.0},
+                         {3.2, 1.0, 2.5}, {5.4, 1.0, -0.7}, {1.2, 2.4, 3.0}};
+  for (const Pose2& truth : poses) {
+    const LaserScan scan = CastScan(room, truth, rng);
+    const Pose2 guess{truth.x + planted.x, truth.y + planted.y, truth.yaw_rad + planted.yaw_rad};
+    const ScanMatchResult r = matcher.Match(scan, guess);
+    EXPECT_NEAR(r.pose.x, truth.x, 0.02) << truth.x << " " << truth.y;
+    EXPECT_NEAR(r.pose.y, truth.y, 0.02) << truth.x << " " << truth.y;
+    EXPECT_NEAR(NormalizeAngle(r.pose.yaw_rad - truth.yaw_rad), 0.0, 0.01);
+    EXPECT_GT(r.score, 0.8);
+    EXPECT_GT(r.beams, 250);  // the rest see nothing within 3.5 m
+    // Stage 1 alone is within a cell and an angular step.
+    EXPECT_LT((r.correlative_pose.Position() - truth.Position()).Norm(), 0.075);
+  }
+}
+
+TEST(ScanMatcher, WithoutAMapKeepsTheGuess) {
+  ScanMatcher matcher;
+  Rng rng(1);
+  const LaserScan scan = CastScan(KnownRoom(), {2.0, 2.0, 0.0}, rng);
+  const Pose2 guess{2.1, 1.9, 0.05};
+  ScanMatchResult r = matcher.Match(scan, guess);
+  EXPECT_EQ(r.pose, guess);
+  matcher.SetMap(OccupancyGrid(50, 50, 0.05, {}, kCellFree));  // no obstacle
+  r = matcher.Match(scan, guess);
+  EXPECT_DOUBLE_EQ(r.score, 0.0);
+  EXPECT_NEAR((r.pose.Position() - guess.Position()).Norm(), 0.0, 1e-9);
+}
+
 // --- A simulated coverage tour of the paper world -------------------------------------------
 
 struct SimRun {
@@ -247,13 +353,15 @@ struct SimRun {
   bool tour_done = false;
 };
 
+// The coverage tour of `semloc map build` on the paper world, from the corridor's centre;
+// the simulator's wheel odometry drifts (systematic radius and base errors, slip).
 const SimRun& PaperTour() {
   static const SimRun run = [] {
     SimRun r;
     GeneratorParams gp;
     gp.template_name = "paper";
     r.world = GenerateWorld(gp);
-    r.start = {6.0, 7.0, 0.0};  // corridor centre
+    r.start = {6.0, 7.0, 0.0};
     const SimulationParams sp;
     RasterizeOptions cs;
     cs.z_low_m = 0.0;
@@ -274,69 +382,178 @@ const SimRun& PaperTour() {
   return run;
 }
 
-OccupancyGrid Reference(const World& world) { return RasterizeWorld(world); }
-
-GridMetrics MapAndCompare(const SimRun& run, const std::vector<Pose2>& poses,
-                          const OccupancyGrid& reference) {
-  OccupancyMapperParams mp;
-  mp.lattice_origin = reference.origin.Position();
-  OccupancyMapper mapper(mp);
-  for (size_t i = 0; i < run.scans.size(); ++i) mapper.Integrate(run.scans[i], poses[i]);
-  return CompareGrids(mapper.ToOccupancyGridLike(reference), reference);
-}
-
-void PrintMetrics(const char* what, const GridMetrics& m) {
-  std::printf("%s: precision %.3f recall %.3f f1 %.3f iou %.3f (known %zu)\n", what,
-              m.occupied_precision, m.occupied_recall, m.occupied_f1, m.iou, m.known_cells);
-}
-
-TEST(MappingPaperWorld, GroundTruthPosesGiveAnAccurateGrid) {
-  const SimRun& run = PaperTour();
-  ASSERT_TRUE(run.tour_done);
-  const OccupancyGrid reference = Reference(run.world);
-  const GridMetrics m = MapAndCompare(run, run.truth, reference);
-  PrintMetrics("ground truth", m);
-  EXPECT_GE(m.occupied_f1, 0.9);
-}
-
 struct DrivenMap {
+  OccupancyGrid grid;  // in the reference's frame
   GridMetrics metrics;
   double max_error_m = 0.0;
-  double final_error_m = 0.0;
+  size_t integrated = 0;
 };
 
-DrivenMap DriveMapping(const SimRun& run, bool scan_matching) {
-  const OccupancyGrid reference = Reference(run.world);
+// Ground truth mode: every scan at its true pose.
+DrivenMap MapWithTruth(const SimRun& run, const OccupancyGrid& reference) {
+  OccupancyMapperParams p;
+  p.lattice_origin = reference.origin.Position();
+  OccupancyMapper mapper(p);
+  for (size_t i = 0; i < run.scans.size(); ++i) mapper.Integrate(run.scans[i], run.truth[i]);
+  DrivenMap out;
+  out.grid = mapper.ToOccupancyGridLike(reference);
+  out.metrics = CompareGrids(out.grid, reference);
+  out.integrated = run.scans.size();
+  return out;
+}
+
+// Scan-matched mode, or with scan_matching off, raw odometry.
+DrivenMap MapWithOdometry(const SimRun& run, const OccupancyGrid& reference, bool scan_matching,
+                          size_t scans = std::numeric_limits<size_t>::max()) {
   ScanMatchedMappingParams p;
   p.mapper.lattice_origin = reference.origin.Position();
   p.scan_matching = scan_matching;
   ScanMatchedMapping mapping(p, run.start);
   DrivenMap out;
-  for (size_t i = 0; i < run.scans.size(); ++i) {
+  for (size_t i = 0; i < run.scans.size() && i < scans; ++i) {
     mapping.AddScan(run.odometry[i], run.scans[i]);
-    const Pose2 est = mapping.CurrentPose();
-    out.final_error_m = (est.Position() - run.truth[i].Position()).Norm();
-    out.max_error_m = std::max(out.max_error_m, out.final_error_m);
+    out.max_error_m = std::max(out.max_error_m,
+                               (mapping.CurrentPose().Position() - run.truth[i].Position()).Norm());
   }
-  out.metrics = CompareGrids(mapping.mapper().ToOccupancyGridLike(reference), reference);
-  std::printf("%s: %zu of %zu scans integrated, match %.3f s, integrate %.3f s, max error "
-              "%.3f m, final %.3f m\n",
-              scan_matching ? "scan-matched" : "odometry", mapping.Trajectory().size(),
-              run.scans.size(), mapping.MatchSeconds(), mapping.IntegrateSeconds(),
-              out.max_error_m, out.final_error_m);
+  out.grid = mapping.mapper().ToOccupancyGridLike(reference);
+  out.metrics = CompareGrids(out.grid, reference);
+  out.integrated = mapping.Trajectory().size();
+  std::printf("%s: %zu of %zu scans integrated, matching %.3f s, integrating %.3f s, max pose "
+              "error %.3f m\n",
+              scan_matching ? "scan-matched" : "raw odometry", out.integrated,
+              std::min(scans, run.scans.size()), mapping.MatchSeconds(),
+              mapping.IntegrateSeconds(), out.max_error_m);
   return out;
+}
+
+TEST(MappingPaperWorld, GroundTruthPosesGiveAnAccurateGrid) {
+  const SimRun& run = PaperTour();
+  ASSERT_TRUE(run.tour_done);
+  const OccupancyGrid reference = RasterizeWorld(run.world);
+  const DrivenMap truth = MapWithTruth(run, reference);
+  PrintMetrics("ground truth", truth.metrics);
+  EXPECT_GE(truth.metrics.occupied_f1, 0.9);
+  EXPECT_GE(truth.metrics.iou, 0.9);
 }
 
 TEST(MappingPaperWorld, ScanMatchedPosesBeatRawOdometry) {
   const SimRun& run = PaperTour();
   ASSERT_TRUE(run.tour_done);
-  const DrivenMap odometry = DriveMapping(run, false);
-  const DrivenMap matched = DriveMapping(run, true);
+  const OccupancyGrid reference = RasterizeWorld(run.world);
+  const DrivenMap odometry = MapWithOdometry(run, reference, false);
+  const DrivenMap matched = MapWithOdometry(run, reference, true);
   PrintMetrics("raw odometry", odometry.metrics);
   PrintMetrics("scan-matched", matched.metrics);
   EXPECT_GE(matched.metrics.occupied_f1, 0.9);
-  EXPECT_LT(odometry.metrics.occupied_f1, matched.metrics.occupied_f1 - 0.1);
+  EXPECT_LT(odometry.metrics.occupied_f1, 0.6);  // the odometry drifts by metres
+  EXPECT_GT(odometry.max_error_m, 0.5);
   EXPECT_LT(matched.max_error_m, 0.1);
+  // The motion filter (0.1 m / 0.1 rad) keeps about a third of the 5 Hz scans.
+  EXPECT_LT(matched.integrated, run.scans.size() / 2);
+}
+
+TEST(MappingPaperWorld, SameInputsSameMap) {
+  const SimRun& run = PaperTour();
+  const OccupancyGrid reference = RasterizeWorld(run.world);
+  const DrivenMap a = MapWithOdometry(run, reference, true, 400);
+  const DrivenMap b = MapWithOdometry(run, reference, true, 400);
+  EXPECT_EQ(a.grid.cells, b.grid.cells);
+  EXPECT_EQ(a.integrated, b.integrated);
+}
+
+TEST(MappingScanMatched, MotionFilterAndDeadReckoningBetweenScans) {
+  ScanMatchedMappingParams p;
+  p.scan_matching = false;
+  const Pose2 origin{1.0, 2.0, M_PI / 2};
+  ScanMatchedMapping mapping(p, origin);
+  const LaserScan scan = BeamScan({1.0f});
+  OdometryReading odom;
+  odom.pose = {0.5, 0.0, 0.0};
+  EXPECT_TRUE(mapping.AddScan(odom, scan));  // the first scan, at origin * odom
+  EXPECT_NEAR(mapping.Trajectory()[0].pose.x, 1.0, 1e-12);
+  EXPECT_NEAR(mapping.Trajectory()[0].pose.y, 2.5, 1e-12);
+  odom.pose = {0.55, 0.0, 0.05};  // below both thresholds
+  EXPECT_FALSE(mapping.AddScan(odom, scan));
+  EXPECT_NEAR(mapping.CurrentPose().y, 2.55, 1e-12);
+  EXPECT_NEAR(mapping.CurrentPose().yaw_rad, M_PI / 2 + 0.05, 1e-12);
+  odom.pose = {0.5, 0.0, 0.12};  // the rotation threshold
+  EXPECT_TRUE(mapping.AddScan(odom, scan));
+  EXPECT_EQ(mapping.Trajectory().size(), 2u);
+  EXPECT_EQ(mapping.mapper().IntegratedScans(), 2u);
+}
+
+// --- The Intel Research Lab log with its corrected poses ------------------------------------
+
+std::string CarmenDataDir() { return std::string(SEMLOC_SOURCE_DIR) + "/../shared/data/carmen/"; }
+
+// The map as a picture: ROS map_server's trinary colours, row 0 at the bottom.
+void WritePng(const OccupancyGrid& grid, const std::string& path) {
+  cv::Mat img(grid.height, grid.width, CV_8UC1);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      const int8_t v = grid.At(x, y);
+      img.at<uint8_t>(grid.height - 1 - y, x) = v < 0 ? 205 : (v > 65 ? 0 : (v < 20 ? 254 : 205));
+    }
+  }
+  cv::imwrite(path, img);
+}
+
+// The fraction of the valid end points of `scans`, from their poses composed with `offset`,
+// that fall within one cell of an occupied cell of `grid`.
+double EndPointsOnWalls(const OccupancyGrid& grid, const std::vector<const CarmenScan*>& scans,
+                        const Pose2& offset) {
+  size_t on = 0, all = 0;
+  for (const CarmenScan* s : scans) {
+    const Pose2 laser = s->pose.Compose(offset).Compose(s->scan.sensor_pose);
+    for (size_t i = 0; i < s->scan.ranges_m.size(); ++i) {
+      if (!s->scan.Valid(i)) continue;
+      const double r = s->scan.ranges_m[i], a = laser.yaw_rad + s->scan.BeamAngle(i);
+      const CellIndex c = grid.WorldToCell({laser.x + r * std::cos(a), laser.y + r * std::sin(a)});
+      ++all;
+      bool hit = false;
+      for (int dy = -1; dy <= 1 && !hit; ++dy) {
+        for (int dx = -1; dx <= 1 && !hit; ++dx) {
+          hit = grid.Inside(c.x + dx, c.y + dy) && grid.At(c.x + dx, c.y + dy) > 65;
+        }
+      }
+      on += hit;
+    }
+  }
+  return all > 0 ? static_cast<double>(on) / static_cast<double>(all) : 0.0;
+}
+
+TEST(MappingIntelLog, CorrectedPosesGiveWallsThatLineUp) {
+  const std::string path = CarmenDataDir() + "intel-corrected.log.gz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent";
+  const CarmenLog log = ReadCarmenLog(path);
+  ASSERT_GT(log.scans.size(), 100u);
+  // Every fifth scan is held out; the others build the map.
+  OccupancyMapper mapper;
+  std::vector<const CarmenScan*> held_out;
+  for (size_t i = 0; i < log.scans.size(); ++i) {
+    if (i % 5 == 2) {
+      held_out.push_back(&log.scans[i]);
+    } else {
+      mapper.Integrate(log.scans[i].scan, log.scans[i].pose);
+    }
+  }
+  const OccupancyGrid grid = mapper.ToOccupancyGrid(4);
+  const double aligned = EndPointsOnWalls(grid, held_out, {});
+  // The same scans 10 cm and 1 degree off their poses miss the walls far more often.
+  const double shifted = EndPointsOnWalls(grid, held_out, {0.1, 0.0, 0.0175});
+  std::printf("intel: %d x %d cells, %zu held-out scans, end points on walls %.3f (shifted "
+              "%.3f)\n",
+              grid.width, grid.height, held_out.size(), aligned, shifted);
+  EXPECT_GT(aligned, 0.8);
+  EXPECT_LT(shifted, aligned - 0.1);
+  // About 36 m x 36 m with the default margins; the map server files round-trip.
+  EXPECT_NEAR(grid.width * grid.resolution_m, 36.0, 8.0);
+  testing::TempDir dir("intel_map");
+  SaveMapServer(grid, dir.path().string());
+  const OccupancyGrid back = LoadMapServer(dir.File("map.yaml"));
+  EXPECT_EQ(back.width, grid.width);
+  EXPECT_EQ(back.height, grid.height);
+  WritePng(grid, (std::filesystem::temp_directory_path() / "semloc_intel_map.png").string());
 }
 
 }  // namespace
