@@ -1,2 +1,2 @@
 # robot/: the machine, its reading types and its controllers.
-semloc_library(semloc_robot semloc_worlds ZLIB::ZLIB)
+semloc_library(semloc_robot semloc_worlds ZLIB::ZLIB Eigen3::Eigen)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Core>
+
 namespace semloc {
 
 WanderController::WanderController(const RobotDescription& robot, const WanderParams& params)
@@ -12,11 +14,13 @@ WanderController::WanderController(const RobotDescription& robot, const WanderPa
       rng_(params.seed, 0x3a4de5) {}
 
 void WanderController::CollectObstacles(const LaserScan& scan) {
-  // A return matters only if some roll-out can come within clearance saturation of it.
-  const double reach = std::max(params_.cruise_v_mps, robot_.max_v_mps) * params_.horizon_s *
+  // The roll-outs reach at most this far from the robot (blocked: unblock_horizons longer);
+  // a return matters only within clearance saturation of that.
+  const double reach = params_.cruise_v_mps * params_.horizon_s *
                            std::max(1.0, params_.unblock_horizons) +
                        radius_m_ + params_.clearance_saturation_m;
-  obstacles_.clear();
+  obstacle_x_.clear();
+  obstacle_y_.clear();
   for (size_t i = 0; i < scan.ranges_m.size(); ++i) {
     double r = scan.ranges_m[i];
     if (std::isnan(r)) continue;                         // dropout
@@ -24,7 +28,9 @@ void WanderController::CollectObstacles(const LaserScan& scan) {
     if (!(r >= scan.range_min_m)) r = scan.range_min_m;  // too close to measure (-inf)
     const double a = scan.BeamAngle(i);
     const Vec2 p = scan.sensor_pose.Transform({r * std::cos(a), r * std::sin(a)});
-    if (p.Norm() <= reach) obstacles_.push_back(p);
+    if (p.Norm() > reach) continue;
+    obstacle_x_.push_back(static_cast<float>(p.x));
+    obstacle_y_.push_back(static_cast<float>(p.y));
   }
 }
 
@@ -35,9 +41,11 @@ double WanderController::ArcClearanceM(double v, double w, double horizon_s) con
   // bounding box grown by the saturation distance. Exact below saturation; the cap above.
   const double cap = params_.clearance_saturation_m + radius_m_;
   const int steps = static_cast<int>(std::ceil(horizon_s / params_.rollout_step_s));
-  samples_.clear();
+  constexpr int kMaxSamples = 256;
+  float sx[kMaxSamples], sy[kMaxSamples];
+  const int n = std::min(steps + 1, kMaxSamples);
   Aabb box;
-  for (int k = 0; k <= steps; ++k) {
+  for (int k = 0; k < n; ++k) {
     const double t = std::min(horizon_s, k * params_.rollout_step_s);
     // The unicycle arc from the origin of the base frame.
     Vec2 s;
@@ -46,24 +54,32 @@ double WanderController::ArcClearanceM(double v, double w, double horizon_s) con
     } else {
       s = {v / w * std::sin(w * t), v / w * (1.0 - std::cos(w * t))};
     }
-    samples_.push_back(s);
+    sx[k] = static_cast<float>(s.x);
+    sy[k] = static_cast<float>(s.y);
     box.Extend(s);
   }
-  nearby_.clear();
-  for (const Vec2& p : obstacles_) {
-    if (p.x >= box.min.x - cap && p.x <= box.max.x + cap && p.y >= box.min.y - cap &&
-        p.y <= box.max.y + cap) {
-      nearby_.push_back(p);
+  const float x0 = static_cast<float>(box.min.x - cap), x1 = static_cast<float>(box.max.x + cap);
+  const float y0 = static_cast<float>(box.min.y - cap), y1 = static_cast<float>(box.max.y + cap);
+  nearby_x_.clear();
+  nearby_y_.clear();
+  for (size_t i = 0; i < obstacle_x_.size(); ++i) {
+    const float x = obstacle_x_[i], y = obstacle_y_[i];
+    if (x >= x0 && x <= x1 && y >= y0 && y <= y1) {
+      nearby_x_.push_back(x);
+      nearby_y_.push_back(y);
     }
   }
-  double nearest2 = cap * cap;
-  for (const Vec2& s : samples_) {
-    for (const Vec2& p : nearby_) {
-      const double dx = p.x - s.x, dy = p.y - s.y;
-      nearest2 = std::min(nearest2, dx * dx + dy * dy);
+  // Squared distances from each sample to every nearby return, reduced to their minimum:
+  // Eigen evaluates the expression in SIMD packets, min reduction included.
+  const Eigen::Index m = static_cast<Eigen::Index>(nearby_x_.size());
+  const Eigen::Map<const Eigen::ArrayXf> px(nearby_x_.data(), m), py(nearby_y_.data(), m);
+  float nearest2 = static_cast<float>(cap * cap);
+  if (m > 0) {
+    for (int k = 0; k < n; ++k) {
+      nearest2 = std::min(nearest2, ((px - sx[k]).square() + (py - sy[k]).square()).minCoeff());
     }
   }
-  return std::sqrt(nearest2) - radius_m_;
+  return std::sqrt(static_cast<double>(nearest2)) - radius_m_;
 }
 
 bool WanderController::BestArc(double yaw_rad, double desired_yaw_rad, double horizon_s,
@@ -132,8 +148,10 @@ VelocityCommand WanderController::Update(const ControllerInput& in) {
     last_yaw_rad_ = in.pose.yaw_rad;
     return last_;
   }
-  last_scan_stamp_s_ = in.scan->stamp_s;
-  CollectObstacles(*in.scan);
+  if (in.scan->stamp_s != last_scan_stamp_s_) {  // turning in place: the scan may repeat
+    last_scan_stamp_s_ = in.scan->stamp_s;
+    CollectObstacles(*in.scan);
+  }
 
   // Admissible arcs keep the margin or, where the robot already stands closer than that
   // (started squeezed beside a table, say), never come closer than it is now: it may leave

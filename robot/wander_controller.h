@@ -83,10 +83,11 @@ class WanderController : public Controller {
   int turn_sign_ = 1;
   double blocked_turn_rad_ = 0.0;  // turned in place since blocked
   double last_yaw_rad_ = 0.0;
-  std::vector<Vec2> obstacles_;
-  // Scratch of ArcClearanceM, kept to avoid allocating per arc.
-  mutable std::vector<Vec2> samples_;
-  mutable std::vector<Vec2> nearby_;
+  // The returns in the base frame as a structure of arrays (float: millimetre precision is
+  // plenty), so the clearance loop over them vectorizes.
+  std::vector<float> obstacle_x_, obstacle_y_;
+  // Scratch of ArcClearanceM: the returns near one arc, kept to avoid allocating per arc.
+  mutable std::vector<float> nearby_x_, nearby_y_;
   VelocityCommand last_;
   VelocityCommand chosen_;             // the arc chosen at the last scan
   double last_scan_stamp_s_ = -1e300;  // the scan it was chosen on
