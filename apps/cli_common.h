@@ -20,5 +20,11 @@ void AddSimCommands(CLI::App& app);
 void AddBenchCommands(CLI::App& app);
 void AddLocalizeCommands(CLI::App& app);
 void AddMapCommands(CLI::App& app);
+void AddExperimentCommands(CLI::App& app);
+
+// The command line as typed (arguments joined by spaces, quoted where they need it), for
+// reports that say which command produced them.
+void SetCommandLine(int argc, char** argv);
+const std::string& CommandLine();
 
 }  // namespace semloc::cli

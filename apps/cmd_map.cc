@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "apps/cli_common.h"
+#include "apps/output_dir.h"
 #include "apps/report_json.h"
 #include "render/semantic_map_render.h"
 #include "render/world_render.h"
@@ -28,50 +29,6 @@ struct MapBuildOptions {
   std::string camera = "d435_320x240";
   double resolution_m = 0.05;
 };
-
-// A progress bar with ETA on a terminal; silence otherwise (CI logs stay clean).
-class ProgressBar {
- public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(isatty(2) != 0) {}
-  void Update(size_t done, size_t total) {
-    if (!tty_ || total == 0) return;
-    const double f = static_cast<double>(done) / static_cast<double>(total);
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const double eta = f > 0 ? el * (1 - f) / f : 0;
-    const int n = static_cast<int>(f * 30);
-    std::fprintf(stderr, "\r%s [%-30s] %3d%% %zu/%zu ETA %4.0f s", label_.c_str(),
-                 std::string(n, '#').c_str(), static_cast<int>(f * 100), done, total, eta);
-    if (done >= total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-  void Finish() {
-    if (tty_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  std::string label_;
-  bool tty_;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-};
-
-// Writes into a fresh temporary directory beside MAPDIR and moves the files in at the end, so
-// a failure leaves no half-built map behind.
-std::filesystem::path StagingDir(const std::string& out) {
-  std::filesystem::path dir(out);
-  std::filesystem::path staging = dir;
-  staging += ".tmp." + std::to_string(::getpid());
-  std::filesystem::remove_all(staging);
-  std::filesystem::create_directories(staging);
-  return staging;
-}
-
-void Publish(const std::filesystem::path& staging, const std::string& out) {
-  std::filesystem::create_directories(out);
-  for (const auto& e : std::filesystem::directory_iterator(staging)) {
-    std::filesystem::rename(e.path(), std::filesystem::path(out) / e.path().filename());
-  }
-  std::filesystem::remove_all(staging);
-}
 
 nlohmann::ordered_json GridJson(const GridMetrics& g) {
   nlohmann::ordered_json j;

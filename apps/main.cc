@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   semloc::cli::AddBenchCommands(app);
   semloc::cli::AddLocalizeCommands(app);
   semloc::cli::AddMapCommands(app);
+  semloc::cli::AddExperimentCommands(app);
+  semloc::cli::SetCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
