@@ -32,8 +32,9 @@ double TimeSeconds(F&& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-AmclParams BenchParams(int particles, int threads) {
-  AmclParams p;  // nav2 defaults: likelihood_field, 60 beams, 0.2 alphas
+AmclParams BenchParams(int particles, int threads, int beams) {
+  AmclParams p;  // nav2 defaults: likelihood_field, 0.2 alphas
+  p.laser_max_beams = beams;
   p.min_particles = particles;
   p.max_particles = particles;
   p.update_min_d = 0.0;
@@ -85,13 +86,20 @@ AmclBenchSetup MakeAmclBenchSetup() {
   return s;
 }
 
-AmclBenchResult RunAmclBench(int threads, int repetitions) {
+AmclBenchResult RunAmclBench(const AmclBenchOptions& options) {
   const AmclBenchSetup setup = MakeAmclBenchSetup();
   const std::shared_ptr<const AmclMap>& map = setup.map;
+  const int threads = options.threads;
   AmclBenchResult r;
   r.threads = threads;
-  r.beams = setup.beams;
-  const int reps = std::max(1, repetitions);
+  r.repetitions = std::max(1, options.repetitions);
+  r.reference = options.reference;
+  {
+    ScanBeams beams;
+    SelectBeams(setup.scan, options.beams, -1.0, -1.0, &beams);
+    r.beams = static_cast<int>(beams.size());
+  }
+  const int reps = r.repetitions;
 
   // Particle-beam evaluations of the likelihood field, 30,000 uniform particles.
   {
@@ -100,7 +108,7 @@ AmclBenchResult RunAmclBench(int threads, int repetitions) {
     ParticleSet set;
     set.Resize(n);
     for (size_t i = 0; i < n; ++i) set.SetPose(i, poses[i]);
-    const AmclParams p = BenchParams(static_cast<int>(n), threads);
+    const AmclParams p = BenchParams(static_cast<int>(n), threads, options.beams);
     LikelihoodFieldModel model(map, {p.laser_z_hit, p.laser_z_rand, p.laser_sigma_hit, false});
     std::unique_ptr<AmclWorkers> workers;
     if (threads > 1) workers = std::make_unique<AmclWorkers>(threads);
@@ -115,20 +123,22 @@ AmclBenchResult RunAmclBench(int threads, int repetitions) {
         model.LogLikelihoods(beams, set, out, workers.get());
       }));
     }
-    r.particle_beam_evals_per_s = static_cast<double>(n) * setup.beams / Median(t);
+    r.particle_beam_evals_per_s = static_cast<double>(n) * r.beams / Median(t);
 
-    ReferenceAmcl ref(map, p, 1);
-    ref.SetParticles(poses);
-    std::vector<double> tr;
-    for (int k = 0; k < std::min(reps, 3); ++k) {
-      tr.push_back(TimeSeconds([&] { ref.Reweight(setup.scan); }));
+    if (options.reference) {
+      ReferenceAmcl ref(map, p, 1);
+      ref.SetParticles(poses);
+      std::vector<double> tr;
+      for (int k = 0; k < std::min(reps, 3); ++k) {
+        tr.push_back(TimeSeconds([&] { ref.Reweight(setup.scan); }));
+      }
+      r.reference_particle_beam_evals_per_s = static_cast<double>(n) * r.beams / Median(tr);
     }
-    r.reference_particle_beam_evals_per_s = static_cast<double>(n) * setup.beams / Median(tr);
   }
 
   for (const int n : kAmclBenchCounts) {
     const std::vector<Pose2> poses = UniformPoses(*map, static_cast<size_t>(n), 2);
-    const AmclParams p = BenchParams(n, threads);
+    const AmclParams p = BenchParams(n, threads, options.beams);
     Amcl amcl(map, p, 7);
     OdometryReading odom;
     amcl.SetParticles(poses);
@@ -145,6 +155,7 @@ AmclBenchResult RunAmclBench(int threads, int repetitions) {
     r.iteration_ms[n] = 1e3 * Median(ti);
     r.resample_ms[n] = 1e3 * Median(ts);
 
+    if (!options.reference) continue;
     ReferenceAmcl ref(map, p, 7);
     std::vector<double> ri, rs;
     const int ref_reps = n >= 30000 ? std::min(reps, 2) : std::min(reps, 3);
