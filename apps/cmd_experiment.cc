@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -27,6 +28,11 @@ namespace semloc::cli {
 namespace {
 
 std::string g_command_line;
+
+// SIGINT / SIGTERM during an experiment: finish the running trials, start no more, and write
+// the tables of the finished ones (complete rows, no broken file), then exit with failure.
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void OnInterrupt(int) { g_interrupted = 1; }
 
 struct ExperimentOptions {
   std::string world, map_dir, methods = "amcl,semantic", particles = "2000:34000:2000", shard,
@@ -141,21 +147,39 @@ void RunExperiment(const ExperimentOptions& o) {
   const std::vector<TrialTask> tasks = PlanTasks(plan);
   const int jobs = o.jobs > 0 ? o.jobs : std::max(1u, std::thread::hardware_concurrency());
   const auto staging = StagingDir(o.out);
+  bool interrupted = false;
+  size_t finished = 0;
   try {
     ProgressBar bar("experiment");
+    g_interrupted = 0;
+    std::signal(SIGINT, OnInterrupt);
+    std::signal(SIGTERM, OnInterrupt);
     const std::vector<TrialRecord> records = RunTrialTasks(
         tasks,
         [&](const TrialTask& t) {
           return trials.Run(t.method, t.particles, t.trial, TrialSeed(plan.seed, t.trial));
         },
-        jobs, [&](size_t done, size_t total) { bar.Update(done, total); });
+        jobs, [&](size_t done, size_t total) { bar.Update(done, total); },
+        [] { return g_interrupted != 0; });
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
+    interrupted = g_interrupted != 0;
+    finished = records.size();
     WriteTables(staging, records, plan.methods);
-    WriteFileAtomically((staging / "experiment.json").string(), PlanJson(plan, o).dump(2) + "\n");
-    if (o.plots) RunPlots(staging, CommandLine(), plan.seed);
+    nlohmann::ordered_json j = PlanJson(plan, o);
+    j["completed_trials"] = finished;
+    j["planned_trials"] = tasks.size();
+    WriteFileAtomically((staging / "experiment.json").string(), j.dump(2) + "\n");
+    if (o.plots && !interrupted && !records.empty()) RunPlots(staging, CommandLine(), plan.seed);
     Publish(staging, o.out);
   } catch (...) {
     std::filesystem::remove_all(staging);
     throw;
+  }
+  if (interrupted) {
+    throw std::runtime_error("interrupted: " + o.out + " holds the " + std::to_string(finished) +
+                             " of " + std::to_string(tasks.size()) +
+                             " trials that finished (tables only, no plots)");
   }
   PrintSummary(o.out);
   std::cerr << "wrote " << o.out << ": " << tasks.size() << " trials on " << jobs << " threads\n";
@@ -180,8 +204,14 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
       throw InputError(plan_path, 0, "shard", "missing: not a semloc experiment directory");
     }
     nlohmann::json same = plan;
+    if (plan.value("completed_trials", 0) != plan.value("planned_trials", 0)) {
+      throw InputError(plan_path, 0, "completed_trials",
+                       "the shard was interrupted: run it again before merging");
+    }
     same.erase("shard");
     same.erase("command");
+    same.erase("completed_trials");
+    same.erase("planned_trials");
     if (first.is_null()) {
       first = same;
     } else if (same != first) {

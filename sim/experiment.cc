@@ -116,18 +116,21 @@ uint64_t TrialSeed(uint64_t experiment_seed, int trial) {
 
 std::vector<TrialRecord> RunTrialTasks(const std::vector<TrialTask>& tasks,
                                        const TrialRunner& runner, int jobs,
-                                       const ProgressCallback& progress) {
+                                       const ProgressCallback& progress,
+                                       const std::function<bool()>& stop) {
   std::vector<TrialRecord> records(tasks.size());
+  std::vector<uint8_t> finished(tasks.size(), 0);
   std::atomic<size_t> next{0}, done{0};
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mutex;
   const auto work = [&] {
-    while (!failed) {
+    while (!failed && !(stop && stop())) {
       const size_t i = next++;
       if (i >= tasks.size()) return;
       try {
         records[i] = runner(tasks[i]);
+        finished[i] = 1;
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);
         if (!error) error = std::current_exception();
@@ -144,7 +147,12 @@ std::vector<TrialRecord> RunTrialTasks(const std::vector<TrialTask>& tasks,
   work();
   for (std::thread& t : threads) t.join();
   if (error) std::rethrow_exception(error);
-  return records;
+  std::vector<TrialRecord> done_records;
+  done_records.reserve(tasks.size());
+  for (size_t i = 0; i < tasks.size(); ++i) {
+    if (finished[i]) done_records.push_back(std::move(records[i]));
+  }
+  return done_records;
 }
 
 }  // namespace semloc

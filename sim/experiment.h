@@ -53,9 +53,12 @@ using ProgressCallback = std::function<void(size_t done, size_t total)>;
 
 // Runs the tasks on `jobs` threads (>= 1); the records come back in the tasks' order whatever
 // the scheduling. The runner must be safe to call from several threads at once. The first
-// exception a runner throws stops the remaining tasks and is rethrown.
+// exception a runner throws stops the remaining tasks and is rethrown. When `stop` is given
+// and turns true (an interrupt), no further task starts, the running ones finish, and only
+// the finished tasks' records come back (still in task order).
 std::vector<TrialRecord> RunTrialTasks(const std::vector<TrialTask>& tasks,
                                        const TrialRunner& runner, int jobs,
-                                       const ProgressCallback& progress = {});
+                                       const ProgressCallback& progress = {},
+                                       const std::function<bool()>& stop = {});
 
 }  // namespace semloc

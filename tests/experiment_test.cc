@@ -251,3 +251,36 @@ TEST(CliExperiment, WritesPlotsAndAnOfflineReport) {
 
 }  // namespace
 }  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST(CliExperiment, InterruptLeavesCompleteRowsAndNoBrokenFiles) {
+  TempDir d("expint");
+  ASSERT_EQ(RunCli("world generate --template paper --seed 1 -o " + d.File("w.yaml")).exit_code, 0);
+  ASSERT_EQ(RunCli("world rasterize " + d.File("w.yaml") + " -o " + d.File("map")).exit_code, 0);
+  // SIGINT after 4 s into a sweep that takes far longer.
+  const auto r = RunCli("experiment --world " + d.File("w.yaml") + " --map " + d.File("map") +
+                        " --methods amcl --particles 2000 --trials 200 --jobs 2 --seed 5 -o " +
+                        d.File("out") + " 2>" + d.File("err.txt") +
+                        " & pid=$!; sleep 4; kill -INT $pid; wait $pid");
+  const std::string err = testing::ReadFile(d.File("err.txt"));
+  EXPECT_EQ(r.exit_code, 1) << err;
+  EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
+  const std::vector<TrialRecord> rows =
+      ParseTrialsCsv(testing::ReadFile(d.File("out/trials.csv")), "trials.csv");
+  EXPECT_LT(rows.size(), 200u);
+  const std::string plan = testing::ReadFile(d.File("out/experiment.json"));
+  EXPECT_NE(plan.find("\"completed_trials\": " + std::to_string(rows.size())), std::string::npos)
+      << plan;
+  for (const auto& e : std::filesystem::directory_iterator(d.path())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  // An interrupted shard cannot be merged as if it were complete.
+  const auto m = RunCli("experiment merge " + d.File("out") + " --no-plots -o " + d.File("m"));
+  EXPECT_EQ(m.exit_code, 2);
+  EXPECT_NE(m.err.find("interrupted"), std::string::npos) << m.err;
+}
+
+}  // namespace
+}  // namespace semloc
