@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace semloc::cli {
@@ -13,6 +14,11 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitExpectationFailed = 3;
 
+// Thrown when a scenario expectation failed (exit status 3) after the results were written.
+struct ExpectationFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 // Each command group adds its subcommands to the app and sets the callback that runs them.
 // The callback throws InputError for bad input; main maps exceptions to exit codes.
 void AddWorldCommands(CLI::App& app);
@@ -21,6 +27,7 @@ void AddBenchCommands(CLI::App& app);
 void AddLocalizeCommands(CLI::App& app);
 void AddMapCommands(CLI::App& app);
 void AddExperimentCommands(CLI::App& app);
+void AddScenarioCommands(CLI::App& app);
 
 // The command line as typed (arguments joined by spaces, quoted where they need it), for
 // reports that say which command produced them.

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   semloc::cli::AddLocalizeCommands(app);
   semloc::cli::AddMapCommands(app);
   semloc::cli::AddExperimentCommands(app);
+  semloc::cli::AddScenarioCommands(app);
   semloc::cli::SetCommandLine(argc, argv);
   try {
     app.parse(argc, argv);
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the message
     return e.get_exit_code() == 0 ? semloc::cli::kExitOk : semloc::cli::kExitBadInput;
+  } catch (const semloc::cli::ExpectationFailed& e) {
+    std::cerr << "semloc: " << e.what() << "\n";
+    return semloc::cli::kExitExpectationFailed;
   } catch (const semloc::InputError& e) {
     std::cerr << "semloc: error: " << e.what() << "\n";
     return semloc::cli::kExitBadInput;

@@ -15,17 +15,19 @@ const std::vector<std::string>& AvailableMethods() {
   return methods;
 }
 
+void CheckMethodAvailable(const std::string& method, const std::string& source,
+                          const std::string& field) {
+  const auto& avail = AvailableMethods();
+  if (std::find(avail.begin(), avail.end(), method) != avail.end()) return;
+  std::string list;
+  for (const std::string& a : avail) list += (list.empty() ? "" : ", ") + a;
+  throw InputError(source, 0, field,
+                   "'" + method + "' is not available in this build (available: " + list + ")");
+}
+
 TrialSetup::TrialSetup(const TrialSetupOptions& options, const std::vector<std::string>& methods)
     : options_(options) {
-  for (const std::string& m : methods) {
-    const auto& avail = AvailableMethods();
-    if (std::find(avail.begin(), avail.end(), m) == avail.end()) {
-      std::string list;
-      for (const std::string& a : avail) list += (list.empty() ? "" : ", ") + a;
-      throw InputError("command line", 0, "--method",
-                       "'" + m + "' is not available in this build (available: " + list + ")");
-    }
-  }
+  for (const std::string& m : methods) CheckMethodAvailable(m, "command line", "--method");
   world_ = LoadWorld(options.world);
   params_ = options.params.empty() ? AmclParams{} : LoadAmclParams(options.params);
   CheckAmclParams(params_, options.params.empty() ? "defaults" : options.params);
@@ -35,6 +37,14 @@ TrialSetup::TrialSetup(const TrialSetupOptions& options, const std::vector<std::
   }
   map_ = MakeAmclMap(LoadMapServer(yaml), params_.laser_likelihood_max_dist);
   sim_params_.lidar = LidarParamsFor(sim_params_.robot);
+}
+
+TrialSetup::TrialSetup(World world, const SimulationParams& sim_params, const OccupancyGrid& map,
+                       const AmclParams& params, const TrialSetupOptions& options,
+                       const std::vector<std::string>& methods)
+    : options_(options), world_(std::move(world)), params_(params), sim_params_(sim_params) {
+  for (const std::string& m : methods) CheckMethodAvailable(m, "command line", "--method");
+  map_ = MakeAmclMap(map, params_.laser_likelihood_max_dist);
 }
 
 Pose2 TrialSetup::StartPose(int trial, uint64_t trial_seed) const {

@@ -13,6 +13,7 @@
 #include "localization/trial_record.h"
 #include "sim/localization_trial.h"
 #include "sim/simulation.h"
+#include "worlds/occupancy_grid.h"
 #include "worlds/world.h"
 
 namespace semloc::cli {
@@ -27,6 +28,10 @@ class TrialSetup {
  public:
   // Loads and checks everything the methods need; throws InputError naming the file.
   TrialSetup(const TrialSetupOptions& options, const std::vector<std::string>& methods);
+  // From parts already in memory (a scenario's world and sensors, a rasterized map).
+  TrialSetup(World world, const SimulationParams& sim_params, const OccupancyGrid& map,
+             const AmclParams& params, const TrialSetupOptions& options,
+             const std::vector<std::string>& methods);
 
   // Safe to call from several threads at once.
   TrialRecord Run(const std::string& method, int particles, int trial, uint64_t trial_seed) const;
@@ -48,5 +53,9 @@ class TrialSetup {
 
 // The methods this build runs, for messages.
 const std::vector<std::string>& AvailableMethods();
+// Throws InputError (field `field` of `source`) naming the available methods when `method`
+// is not one of them.
+void CheckMethodAvailable(const std::string& method, const std::string& source,
+                          const std::string& field);
 
 }  // namespace semloc::cli

@@ -166,6 +166,7 @@ Scenario ParseScenario(const YamlField& root, const std::string& base_dir) {
                   "expect"});
   Scenario s;
   s.source = root.file();
+  s.name = root.GetString("name", std::filesystem::path(root.file()).stem().string());
   if (root.Has("schema_version") && root["schema_version"].AsInt() != 1) {
     root["schema_version"].Fail("this semloc reads scenario schema version 1");
   }

@@ -32,6 +32,7 @@ struct ControllerSpec {
 
 struct Scenario {
   std::string source;             // the file it came from
+  std::string name;               // `name:`, or the file's stem
   std::string world_source;       // the world file, or "generated:<template>"
   World world;
   SimulationParams sim;
