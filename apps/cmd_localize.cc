@@ -7,15 +7,19 @@
 
 #include "apps/cli_common.h"
 #include "apps/report_json.h"
+#include "apps/trial_setup.h"
 #include "localization/amcl_filter.h"
 #include "localization/amcl_params.h"
+#include "localization/log_replay.h"
 #include "localization/particle_clusters.h"
 #include "robot/carmen_log.h"
 #include "robot/odometry_motion_model.h"
+#include "sim/experiment.h"
 #include "sim/localization_trial.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
 #include "worlds/world_io.h"
+#include "worlds/yaml_reader.h"
 
 namespace semloc::cli {
 
@@ -23,12 +27,14 @@ namespace {
 
 struct LocalizeOptions {
   std::string world, log, map_dir, method = "amcl", start, params, report;
+  std::string camera_preset = "d435_320x240";
   int particles = 0;
   uint64_t seed = 0;
   int trial = 0;
   int max_iterations = 300;
   double max_sim_time_s = 300;
   double odom_alpha = 0.02;  // log replay: noise on corrected-pose increments
+  int start_scan = 0;        // log replay: index of the scan the filter starts at
 };
 
 Pose2 ParseStart(const std::string& text) {
@@ -66,79 +72,99 @@ std::shared_ptr<const AmclMap> ReadMap(const std::string& dir, const AmclParams&
   return MakeAmclMap(LoadMapServer(yaml), p.laser_likelihood_max_dist);
 }
 
+// One trial in the simulator, set up as `semloc experiment` sets up its trial --trial of
+// --seed (apps/trial_setup.h): the same start, noise, control and method configuration.
 void LocalizeInWorld(const LocalizeOptions& o) {
-  if (o.method != "amcl") {
-    throw InputError("command line", 0, "--method",
-                     "'" + o.method + "' is not available in this build (available: amcl)");
-  }
-  const World world = LoadWorld(o.world);
-  const AmclParams params = ReadParams(o);
-  const auto map = ReadMap(o.map_dir, params);
-  SimulationParams sp;
-  sp.lidar = LidarParamsFor(sp.robot);
-  const Pose2 start = o.start.empty() ? TrialStartPose(world, sp, o.seed, o.trial) : ParseStart(o.start);
-  if (RoomContaining(world, start.Position()) < 0) {
+  if (o.particles < 0) throw InputError("command line", 0, "--particles", "must be positive");
+  if (o.trial < 0) throw InputError("command line", 0, "--trial", "must be >= 0");
+  TrialSetupOptions so;
+  so.world = o.world;
+  so.map_dir = o.map_dir;
+  so.params = o.params;
+  so.camera_preset = o.camera_preset;
+  so.max_iterations = o.max_iterations;
+  so.max_sim_time_s = o.max_sim_time_s;
+  const TrialSetup setup(so, {o.method});
+  const uint64_t trial_seed = TrialSeed(o.seed, o.trial);
+  const Pose2 start = o.start.empty() ? setup.StartPose(o.trial, trial_seed) : ParseStart(o.start);
+  if (RoomContaining(setup.world(), start.Position()) < 0) {
     throw InputError("command line", 0, "--start", "the start lies outside every room");
   }
-  TrialParams tp;
-  tp.max_iterations = o.max_iterations;
-  tp.max_sim_time_s = o.max_sim_time_s;
-  LocalizationTrial trial(world, map, sp, params, start, o.seed, tp);
-  trial.SetMethodName(o.method);
-  const TrialResult r = trial.Run();
-  WriteJsonFile(TrialReportJson(r), o.report);
+  SemanticLocalizerStats st;
+  const TrialRecord rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st);
+  TrialResult r;
+  r.method = rec.method;
+  r.particles = rec.particles;
+  r.seed = o.seed;
+  r.start = rec.start;
+  r.summary = rec.summary;
+  r.wall_time_s = rec.wall_time_s;
+  nlohmann::ordered_json j = TrialReportJson(r);
+  j["trial"] = o.trial;
+  j["trial_seed"] = trial_seed;
+  if (const SemanticParams* sp2 = setup.MethodSemanticParams(o.method)) {
+    j["semantic"] = {{"landmark_particles", st.landmark_particles},
+                     {"fallback_uniform", st.fallback_uniform},
+                     {"frames", st.frames},
+                     {"twins_seeded", st.twins_seeded},
+                     {"epsilon", sp2->epsilon},
+                     {"ring_sigma_m", sp2->ring_sigma_m},
+                     {"switches",
+                      {{"a_heading_from_bearing", sp2->heading_from_bearing},
+                       {"b_ring_agreement", sp2->ring_agreement},
+                       {"c_reject_blocked", sp2->reject_blocked},
+                       {"d_measurement_model", sp2->measurement_model},
+                       {"e_semantic_recovery", sp2->semantic_recovery},
+                       {"f_ambiguity_guard", sp2->ambiguity_guard}}}};
+  }
+  WriteJsonFile(j, o.report);
   std::cerr << o.method << " with " << r.particles << " particles: "
             << (r.summary.success ? "success" : (r.summary.converged ? "WRONG convergence" : "not converged"))
             << " after " << r.summary.iterations << " updates, final error " << r.summary.final_error_m
             << " m; wrote " << o.report << "\n";
 }
 
-// Replays a CARMEN log. Corrected logs carry no separate odometry (odom repeats the pose):
-// odometry is then the pose increments corrupted by the odometry motion model with
-// alpha1..4 = --odom-alpha (variance factors, Probabilistic Robotics table 5.6).
+// Replays a CARMEN log (localization/log_replay.h): the filter starts uniform at scan
+// --start-scan and runs to the end of the log or --max-iterations updates. Corrected logs
+// carry no separate odometry, so odometry is the pose increments corrupted by the odometry
+// motion model with alpha1..4 = --odom-alpha (variance factors, Probabilistic Robotics
+// table 5.6).
 void LocalizeOnLog(const LocalizeOptions& o) {
   const AmclParams params = ReadParams(o);
   const auto map = ReadMap(o.map_dir, params);
   const CarmenLog log = ReadCarmenLog(o.log);
   if (log.scans.empty()) throw InputError(o.log, 0, "", "the log has no laser scans");
-  const auto t0 = std::chrono::steady_clock::now();
-  Amcl filter(map, params, o.seed);
-  filter.InitializeGlobal();
-  ConvergenceTracker tracker(log.scans.front().scan.stamp_s);
-  Rng noise(o.seed, 0x0d0);
-  const OdometryMotionModelParams alpha{o.odom_alpha, o.odom_alpha, o.odom_alpha, o.odom_alpha};
-  Pose2 odom = log.scans.front().odom_pose;
-  Pose2 prev_truth = log.scans.front().pose;
-  for (const CarmenScan& s : log.scans) {
-    // The true base pose; the odometry integrates noisy increments of it.
-    odom = SampleMotionModelOdometry(prev_truth, s.pose, odom, alpha, noise);
-    prev_truth = s.pose;
-    OdometryReading r;
-    r.stamp_s = s.scan.stamp_s;
-    r.pose = odom;
-    if (!filter.Update(r, s.scan)) continue;
-    ConvergenceSample cs;
-    cs.sim_time_s = s.scan.stamp_s;
-    cs.max_weight = filter.max_weight();
-    cs.spread_m = PositionSpread(filter.best_cluster());
-    cs.estimate = filter.estimate();
-    cs.truth = s.pose;
-    cs.particle_count = static_cast<int>(filter.particle_count());
-    tracker.Add(cs);
+  if (o.start_scan < 0 || static_cast<size_t>(o.start_scan) >= log.scans.size()) {
+    throw InputError("command line", 0, "--start-scan",
+                     "must be in [0, " + std::to_string(log.scans.size() - 1) + "]: " + o.log +
+                         " has " + std::to_string(log.scans.size()) + " scans");
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  LogReplayParams rp;
+  rp.start_scan = static_cast<size_t>(o.start_scan);
+  rp.max_iterations = o.max_iterations;
+  rp.odom_alpha = o.odom_alpha;
+  rp.seed = o.seed;
+  const LogReplayResult replay = ReplayLogGlobal(log, map, params, rp);
   TrialResult r;
   r.method = o.method;
   r.particles = params.max_particles;
   r.seed = o.seed;
-  r.start = log.scans.front().pose;
-  r.summary = tracker.Summary();
+  r.start = replay.start;
+  r.summary = replay.summary;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::ordered_json j = TrialReportJson(r);
   j["log"] = o.log;
+  j["start_scan"] = o.start_scan;
+  j["scans_replayed"] = replay.scans_replayed;
+  j["distance_m"] = replay.distance_m;
   j["odom_alpha"] = o.odom_alpha;
   WriteJsonFile(j, o.report);
-  std::cerr << "log replay: " << (r.summary.success ? "success" : "no success") << " after "
-            << r.summary.iterations << " updates; wrote " << o.report << "\n";
+  std::cerr << "log replay from scan " << o.start_scan << ": "
+            << (r.summary.success ? "success" : (r.summary.converged ? "WRONG convergence"
+                                                                     : "not converged"))
+            << " after " << r.summary.iterations << " updates, final error "
+            << r.summary.final_error_m << " m; wrote " << o.report << "\n";
 }
 
 }  // namespace
@@ -155,11 +181,19 @@ void AddLocalizeCommands(CLI::App& app) {
   loc->add_option("--seed", o.seed, "Seed")->capture_default_str();
   loc->add_option("--trial", o.trial, "Trial index: picks the start pose with the seed");
   loc->add_option("--start", o.start, "True start X,Y,YAW (default: drawn from seed and trial)");
-  loc->add_option("--params", o.params, "AMCL parameter YAML (ROS/nav2 names)");
+  loc->add_option("--params", o.params,
+                  "AMCL parameter YAML (ROS/nav2 names); an optional `semantic:` block holds the "
+                  "semantic methods' parameters (localization/semantic_params.h)");
+  loc->add_option("--camera-preset", o.camera_preset,
+                  "Semantic methods: RGB-D camera preset (d435_320x240 or d435_640x480)")
+      ->capture_default_str();
   loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")->capture_default_str();
   loc->add_option("--max-sim-time", o.max_sim_time_s, "Cap on simulated seconds")->capture_default_str();
   loc->add_option("--odom-alpha", o.odom_alpha,
                   "Log replay: odometry noise (alpha1..4) on the corrected-pose increments")
+      ->capture_default_str();
+  loc->add_option("--start-scan", o.start_scan,
+                  "Log replay: index into the log's scans where the replay begins (uniform start)")
       ->capture_default_str();
   loc->add_option("--report", o.report, "Report JSON")->required();
   loc->callback([] {

@@ -79,7 +79,13 @@ ScenarioOutcome CheckScenario(const std::string& path, int jobs) {
                      "protocol), not another one");
   }
   OccupancyGrid grid;
+  std::shared_ptr<const LandmarkMap> landmarks;
   if (e.map == "rasterized") {
+    if (IsSemanticMethod(e.method)) {
+      throw InputError(path, 0, "expect.localize.map",
+                       "the semantic methods need a map directory with semantic.yaml "
+                       "(semloc map build), not 'rasterized'");
+    }
     grid = RasterizeWorld(s.world);
   } else {
     const std::string yaml = (std::filesystem::path(e.map) / "map.yaml").string();
@@ -87,12 +93,19 @@ ScenarioOutcome CheckScenario(const std::string& path, int jobs) {
       throw InputError(path, 0, "expect.localize.map", "no map.yaml in " + e.map);
     }
     grid = LoadMapServer(yaml);
+    const std::string sem = (std::filesystem::path(e.map) / "semantic.yaml").string();
+    if (IsSemanticMethod(e.method)) {
+      if (!std::filesystem::exists(sem)) {
+        throw InputError(path, 0, "expect.localize.map", "no semantic.yaml in " + e.map);
+      }
+      landmarks = std::make_shared<const LandmarkMap>(LoadLandmarkMap(sem));
+    }
   }
-  const AmclParams params = e.params.empty() ? AmclParams{} : LoadAmclParams(e.params);
-  CheckAmclParams(params, e.params.empty() ? path : e.params);
   TrialSetupOptions options;
+  options.params = e.params;
+  options.map_dir = e.map == "rasterized" ? "" : e.map;
   options.max_sim_time_s = s.duration_s;
-  const TrialSetup setup(s.world, s.sim, grid, params, options, {e.method});
+  const TrialSetup setup(s.world, s.sim, grid, landmarks, options, {e.method});
   std::vector<TrialTask> tasks;
   for (int i = 0; i < e.seeds; ++i) tasks.push_back({e.method, e.particles, i});
   const std::vector<TrialRecord> records = RunTrialTasks(

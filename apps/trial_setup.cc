@@ -7,12 +7,17 @@
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
 #include "worlds/world_io.h"
+#include "worlds/yaml_reader.h"
 
 namespace semloc::cli {
 
 const std::vector<std::string>& AvailableMethods() {
-  static const std::vector<std::string> methods = {"amcl"};
+  static const std::vector<std::string> methods = {"amcl", "semantic", "semantic+"};
   return methods;
+}
+
+bool IsSemanticMethod(const std::string& method) {
+  return method == "semantic" || method == "semantic+";
 }
 
 void CheckMethodAvailable(const std::string& method, const std::string& source,
@@ -21,8 +26,50 @@ void CheckMethodAvailable(const std::string& method, const std::string& source,
   if (std::find(avail.begin(), avail.end(), method) != avail.end()) return;
   std::string list;
   for (const std::string& a : avail) list += (list.empty() ? "" : ", ") + a;
-  throw InputError(source, 0, field,
-                   "'" + method + "' is not available in this build (available: " + list + ")");
+  throw InputError(source, 0, field, "unknown method '" + method + "' (expected " + list + ")");
+}
+
+namespace {
+
+std::shared_ptr<const LandmarkMap> ReadLandmarks(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / "semantic.yaml").string();
+  if (!std::filesystem::exists(path)) {
+    throw InputError(dir, 0, "--map",
+                     "no semantic.yaml in " + dir +
+                         " (the semantic methods need the landmark map: semloc map build WORLD)");
+  }
+  return std::make_shared<const LandmarkMap>(LoadLandmarkMap(path));
+}
+
+}  // namespace
+
+void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
+  for (const std::string& m : methods) {
+    CheckMethodAvailable(m, "command line", "--method");
+    if (!IsSemanticMethod(m)) continue;
+    // The method's defaults (semantic: the paper's Algorithm 2; semantic+: every switch),
+    // then the `semantic:` block of the parameter file when there is one.
+    SemanticParams p = m == "semantic+" ? SemanticPlusParams() : PaperSemanticParams();
+    if (!options_.params.empty()) {
+      const YamlField root = YamlField::LoadFile(options_.params);
+      if (root.IsMap() && root.Has("semantic")) p = ParseSemanticParams(root["semantic"], p);
+    }
+    CheckSemanticParams(p, options_.params.empty() ? "defaults" : options_.params);
+    semantic_[m] = p;
+    if (!landmarks_) {
+      if (options_.map_dir.empty()) {
+        throw InputError("command line", 0, "--map", "the semantic methods need a landmark map");
+      }
+      landmarks_ = ReadLandmarks(options_.map_dir);
+    }
+  }
+  camera_ = RgbdCameraParamsFor(sim_params_.robot);
+  try {
+    camera_.intrinsics = CameraPreset(options_.camera_preset);
+  } catch (const InputError&) {
+    throw InputError("command line", 0, "--camera-preset",
+                     "unknown preset '" + options_.camera_preset + "'");
+  }
 }
 
 TrialSetup::TrialSetup(const TrialSetupOptions& options, const std::vector<std::string>& methods)
@@ -37,18 +84,47 @@ TrialSetup::TrialSetup(const TrialSetupOptions& options, const std::vector<std::
   }
   map_ = MakeAmclMap(LoadMapServer(yaml), params_.laser_likelihood_max_dist);
   sim_params_.lidar = LidarParamsFor(sim_params_.robot);
+  PrepareMethods(methods);
 }
 
 TrialSetup::TrialSetup(World world, const SimulationParams& sim_params, const OccupancyGrid& map,
-                       const AmclParams& params, const TrialSetupOptions& options,
-                       const std::vector<std::string>& methods)
-    : options_(options), world_(std::move(world)), params_(params), sim_params_(sim_params) {
+                       std::shared_ptr<const LandmarkMap> landmarks,
+                       const TrialSetupOptions& options, const std::vector<std::string>& methods)
+    : options_(options),
+      world_(std::move(world)),
+      landmarks_(std::move(landmarks)),
+      sim_params_(sim_params) {
   for (const std::string& m : methods) CheckMethodAvailable(m, "command line", "--method");
+  params_ = options.params.empty() ? AmclParams{} : LoadAmclParams(options.params);
+  CheckAmclParams(params_, options.params.empty() ? "defaults" : options.params);
   map_ = MakeAmclMap(map, params_.laser_likelihood_max_dist);
+  PrepareMethods(methods);
 }
 
 Pose2 TrialSetup::StartPose(int trial, uint64_t trial_seed) const {
   return TrialStartPose(world_, sim_params_, trial_seed, trial);
+}
+
+const SemanticParams* TrialSetup::MethodSemanticParams(const std::string& method) const {
+  const auto it = semantic_.find(method);
+  return it == semantic_.end() ? nullptr : &it->second;
+}
+
+AmclParams TrialSetup::MethodAmclParams(const std::string& method, int particles) const {
+  AmclParams p = params_;
+  if (particles > 0) {
+    p.max_particles = particles;
+    p.min_particles = std::min(p.min_particles, p.max_particles);
+  }
+  const SemanticParams* s = MethodSemanticParams(method);
+  // (e) semantic recovery needs Augmented MCL on: the ROS wiki's suggested rates
+  // (recovery_alpha_slow 0.001, recovery_alpha_fast 0.1) when the file leaves both at 0.
+  if (s && s->semantic_recovery && p.recovery_alpha_slow == 0.0 && p.recovery_alpha_fast == 0.0) {
+    p.recovery_alpha_slow = 0.001;
+    p.recovery_alpha_fast = 0.1;
+  }
+  CheckAmclParams(p, "command line");
+  return p;
 }
 
 TrialRecord TrialSetup::Run(const std::string& method, int particles, int trial,
@@ -57,19 +133,21 @@ TrialRecord TrialSetup::Run(const std::string& method, int particles, int trial,
 }
 
 TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int trial,
-                                uint64_t trial_seed, const Pose2& start) const {
-  AmclParams p = params_;
-  if (particles > 0) {
-    p.max_particles = particles;
-    p.min_particles = std::min(p.min_particles, p.max_particles);
-  }
-  CheckAmclParams(p, "command line");
+                                uint64_t trial_seed, const Pose2& start,
+                                SemanticLocalizerStats* stats) const {
+  const AmclParams p = MethodAmclParams(method, particles);
   TrialParams tp;
   tp.max_iterations = options_.max_iterations;
   tp.max_sim_time_s = options_.max_sim_time_s;
   LocalizationTrial t(world_, map_, sim_params_, p, start, trial_seed, tp);
   t.SetMethodName(method);
+  std::shared_ptr<SemanticLocalizer> localizer;
+  if (const SemanticParams* s = MethodSemanticParams(method)) {
+    localizer = std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a);
+    t.SetSemanticLocalizer(localizer, camera_);
+  }
   const TrialResult r = t.Run();
+  if (stats && localizer) *stats = localizer->stats();
   TrialRecord rec;
   rec.method = method;
   rec.particles = r.particles;

@@ -153,6 +153,7 @@ void Amcl::Reweight(const LaserScan& scan) {
   } else {
     beam_model_->LogLikelihoods(beams_, particles_, log_likelihood_, workers_.get());
   }
+  if (extra_log_likelihood_) extra_log_likelihood_(particles_, log_likelihood_);
   ApplyLogLikelihoods(log_likelihood_);
 }
 

@@ -71,6 +71,11 @@ namespace semloc {
 
 // Draws one pose of a proposal distribution from the filter's random stream.
 using PoseSampler = std::function<Pose2(Rng&)>;
+// A second measurement model beside the laser (e.g. semantic landmarks): given the particles
+// after the motion update, adds its log-likelihood log p(z' | x[i]) to log_likelihood[i],
+// which holds the laser's. Sensors independent given the pose multiply (Probabilistic
+// Robotics 6.2), so the filter weighs, averages (w_slow, w_fast) and resamples on the joint.
+using ExtraLogLikelihood = std::function<void(const ParticleSet&, std::span<float>)>;
 
 class Amcl {
  public:
@@ -99,6 +104,11 @@ class Amcl {
   // Replaces the sampler of random poses used by InitializeGlobal and by Augmented MCL's
   // injection; an empty function restores the uniform free-space sampler.
   void SetInjectionSampler(PoseSampler sampler);
+  // Adds a measurement model to every Reweight (called once per filter update, only when the
+  // scan has a usable beam); an empty function removes it.
+  void SetExtraLogLikelihood(ExtraLogLikelihood model) {
+    extra_log_likelihood_ = std::move(model);
+  }
 
   // --- The filter ---------------------------------------------------------------------
   // One filter update from the odometry and scan of the same instant, when the motion since
@@ -155,6 +165,7 @@ class Amcl {
   std::unique_ptr<BeamModel> beam_model_;
   KldParams kld_;
   PoseSampler injection_sampler_;
+  ExtraLogLikelihood extra_log_likelihood_;
 
   ParticleSet particles_, next_;
   std::vector<float> log_likelihood_;

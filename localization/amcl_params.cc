@@ -123,7 +123,8 @@ void CheckRelations(const AmclParams& p,
 
 AmclParams ParseRoot(const YamlField& root) {
   if (!root.IsMap()) root.Fail("expected a mapping of AMCL parameter names to values");
-  std::vector<std::string> allowed{kLaserModelTypeKey};
+  // `semantic:` is the semantic methods' block (semantic_params.h), read by their parser.
+  std::vector<std::string> allowed{kLaserModelTypeKey, "semantic"};
   for (const ParamSpec& s : Specs()) {
     allowed.push_back(s.name);
     if (*s.alias) allowed.push_back(s.alias);

@@ -105,8 +105,8 @@ LandmarkMap SemanticMapper::Build() const {
     std::sort(cells.begin(), cells.end());  // a fixed order: same input, same bytes
     int most = 0;
     for (const auto& kv : cells) most = std::max(most, kv.second);
-    const int threshold = std::max(params_.min_cell_hits,
-                                   static_cast<int>(std::ceil(params_.min_cell_hit_fraction * most)));
+    const int threshold = std::max(
+        params_.min_cell_hits, static_cast<int>(std::ceil(params_.min_cell_hit_fraction * most)));
     std::vector<cv::Point2f> pts;
     Vec2 sum;
     int64_t n = 0;
@@ -139,9 +139,8 @@ LandmarkMap SemanticMapper::Build() const {
   // Suppress duplicates, strongest first (stable: ties keep the candidates' order).
   std::vector<size_t> order(kept.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    return kept[a].observations > kept[b].observations;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return kept[a].observations > kept[b].observations; });
   std::vector<bool> dropped(kept.size(), false);
   for (size_t oi = 0; oi < order.size(); ++oi) {
     const Landmark& strong = kept[order[oi]];

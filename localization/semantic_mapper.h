@@ -19,13 +19,13 @@
 namespace semloc {
 
 struct SemanticMapperParams {
-  double cell_m = 0.05;               // point binning (the grid map's resolution)
-  double association_gate_m = 0.6;    // centroid distance when cells do not overlap
-  double min_overlap = 0.2;           // fraction of an observation's cells on a candidate
-  double confusion_overlap = 0.5;     // cross-class overlap that counts as a label confusion
-  int min_observations = 3;           // frames; fewer is pruned as a false positive
-  double min_mean_confidence = 0.5;   // Mask R-CNN's usual score threshold
-  int min_cell_hits = 2;              // cells hit fewer times are dropped from footprints
+  double cell_m = 0.05;              // point binning (the grid map's resolution)
+  double association_gate_m = 0.6;   // centroid distance when cells do not overlap
+  double min_overlap = 0.2;          // fraction of an observation's cells on a candidate
+  double confusion_overlap = 0.5;    // cross-class overlap that counts as a label confusion
+  int min_observations = 3;          // frames; fewer is pruned as a false positive
+  double min_mean_confidence = 0.5;  // Mask R-CNN's usual score threshold
+  int min_cell_hits = 2;             // cells hit fewer times are dropped from footprints
   // ... and so are cells hit less than this fraction of the candidate's most-hit cell: mask
   // bleed and depth noise scatter differently in every frame, the object stays put.
   double min_cell_hit_fraction = 0.25;
@@ -50,7 +50,7 @@ class SemanticMapper {
  private:
   struct Candidate {
     std::array<double, kObjectClassCount> votes{};  // confidence-weighted label votes
-    std::unordered_map<int64_t, int> cells;          // cell key -> hits
+    std::unordered_map<int64_t, int> cells;         // cell key -> hits
     Vec2 sum;                                       // of hit cell centres (with multiplicity)
     int64_t hits = 0;
     int observations = 0;

@@ -16,9 +16,8 @@ std::vector<size_t> DominantCluster(const std::vector<double>& values, double ga
                    [&](size_t a, size_t b) { return values[a] < values[b]; });
   size_t best_begin = 0, best_len = 0, begin = 0;
   for (size_t i = 1; i <= order.size(); ++i) {
-    const bool split = i == order.size() ||
-                       values[order[i]] - values[order[i - 1]] >
-                           gap_m + gap_fraction * values[order[i - 1]];
+    const bool split = i == order.size() || values[order[i]] - values[order[i - 1]] >
+                                                gap_m + gap_fraction * values[order[i - 1]];
     if (split) {
       if (i - begin > best_len) {
         best_len = i - begin;
@@ -104,7 +103,7 @@ std::vector<SemanticObservation> ExtractSemanticObservations(const RgbdFrame& f,
       r_sum += base[i].Norm();
     }
     o.centroid_base = sum * (1.0 / static_cast<double>(keep.size()));
-    o.range_m = r_sum / static_cast<double>(keep.size());  // Eq. 10
+    o.range_m = r_sum / static_cast<double>(keep.size());              // Eq. 10
     o.bearing_rad = std::atan2(o.centroid_base.y, o.centroid_base.x);  // Eq. 9
     out.push_back(std::move(o));
   }

@@ -18,9 +18,9 @@
 namespace semloc {
 
 struct SemanticObservationParams {
-  double min_confidence = 0.5;     // Mask R-CNN's usual score threshold (Detectron2 default 0.5)
-  int min_points = 30;             // smaller clusters are too unreliable to place
-  int pixel_stride = 2;            // back-project every 2nd pixel in u and v (4x fewer points)
+  double min_confidence = 0.5;  // Mask R-CNN's usual score threshold (Detectron2 default 0.5)
+  int min_points = 30;          // smaller clusters are too unreliable to place
+  int pixel_stride = 2;         // back-project every 2nd pixel in u and v (4x fewer points)
   // Depth clustering: sorted ranges split where consecutive points are farther apart than
   // gap_m + gap_fraction * range (the D435's error grows with range).
   double cluster_gap_m = 0.12;
@@ -36,9 +36,9 @@ struct SemanticObservationParams {
 struct SemanticObservation {
   ObjectClass cls = ObjectClass::kTable;
   float confidence = 0.0f;
-  double range_m = 0.0;     // Eq. 10: mean planar distance of the cluster's points from the base
-  double bearing_rad = 0.0; // Eq. 9: bearing of the cluster centroid in the base frame
-  Vec2 centroid_base;       // cluster centroid in the base frame
+  double range_m = 0.0;      // Eq. 10: mean planar distance of the cluster's points from the base
+  double bearing_rad = 0.0;  // Eq. 9: bearing of the cluster centroid in the base frame
+  Vec2 centroid_base;        // cluster centroid in the base frame
   std::vector<Vec2> points_base;  // the cluster's points on the floor plane, base frame
   int truth_object_index = -1;    // copied from the detection, for evaluation only
 };

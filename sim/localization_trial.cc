@@ -20,6 +20,14 @@ LocalizationTrial::LocalizationTrial(const World& world, std::shared_ptr<const A
       seed_(seed),
       params_(params) {}
 
+void LocalizationTrial::SetSemanticLocalizer(std::shared_ptr<SemanticLocalizer> localizer,
+                                             const RgbdCameraParams& camera,
+                                             const SemanticObservationParams& observation) {
+  localizer_ = std::move(localizer);
+  camera_params_ = camera;
+  observation_params_ = observation;
+}
+
 TrialResult LocalizationTrial::Run() {
   const auto t0 = std::chrono::steady_clock::now();
   // The robot's motion depends on the seed only, never on the method: the same control for
@@ -31,7 +39,21 @@ TrialResult LocalizationTrial::Run() {
   sim.SetController(std::make_unique<WanderController>(sim_params_.robot, wp));
 
   Amcl filter(map_, amcl_params_, seed_ ^ 0x6a4c);
-  if (initializer_) {
+  // The camera exists only for the semantic methods; its frames are taken from the robot's
+  // true pose at the moment the method asks (the start, then inside each filter update).
+  std::unique_ptr<RgbdCamera> camera;
+  Rng camera_rng(seed_, 0xca3e);
+  RgbdFrame frame;
+  ObservationSource observe;
+  if (localizer_) {
+    camera = std::make_unique<RgbdCamera>(world_, camera_params_);
+    observe = [&] {
+      camera->Capture(sim.physics(), sim.TimeS(), camera_rng, &frame);
+      return ExtractSemanticObservations(frame, observation_params_);
+    };
+    localizer_->Initialize(filter, observe());
+    localizer_->Attach(filter, observe);
+  } else if (initializer_) {
     initializer_(filter, sim);
   } else {
     filter.InitializeGlobal();
@@ -51,9 +73,13 @@ TrialResult LocalizationTrial::Run() {
     tracker.Add(s);
     const int iteration = tracker.Summary().iterations;
     if (observer_) observer_({iteration, sim.TimeS(), &filter, &sim});
+    // After the report of this update: twins seeded now are judged by the next laser update.
+    if (localizer_) localizer_->AfterUpdate(filter);
     if (tracker.converged() && ++after > params_.updates_after_convergence) break;
     if (iteration >= params_.max_iterations) break;
   }
+  // The source refers to this run's camera and simulation.
+  if (localizer_) localizer_->Attach(filter, {});
   TrialResult r;
   r.method = method_;
   r.particles = amcl_params_.max_particles;

@@ -15,6 +15,9 @@
 #include "localization/amcl_map.h"
 #include "localization/amcl_params.h"
 #include "localization/convergence.h"
+#include "localization/semantic_localizer.h"
+#include "localization/semantic_observation.h"
+#include "sim/rgbd_camera.h"
 #include "sim/simulation.h"
 #include "worlds/world.h"
 
@@ -59,6 +62,14 @@ class LocalizationTrial {
   void SetMethodName(std::string name) { method_ = std::move(name); }
   void SetInitializer(BeliefInitializer init) { initializer_ = std::move(init); }
   void SetObserver(TrialObserver observer) { observer_ = std::move(observer); }
+  // The semantic methods: an RGB-D camera (`camera` must pass CheckRgbdCameraParams; trials
+  // use the d435_320x240 preset) whose frames' semantic observations (Eq. 8-10) go to
+  // `localizer`: one frame at the start for the initial belief (Algorithm 2, replacing the
+  // initializer), and one at every filter update when the localizer needs them (switches d-f).
+  // Without this call no camera is built and a trial pays nothing for it.
+  void SetSemanticLocalizer(std::shared_ptr<SemanticLocalizer> localizer,
+                            const RgbdCameraParams& camera,
+                            const SemanticObservationParams& observation = {});
 
   TrialResult Run();
 
@@ -73,6 +84,9 @@ class LocalizationTrial {
   std::string method_ = "amcl";
   BeliefInitializer initializer_;
   TrialObserver observer_;
+  std::shared_ptr<SemanticLocalizer> localizer_;
+  RgbdCameraParams camera_params_;
+  SemanticObservationParams observation_params_;
 };
 
 // The trial's start: a free pose drawn from a stream that depends on (seed, trial) only, so

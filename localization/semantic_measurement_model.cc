@@ -1,0 +1,190 @@
+#include "localization/semantic_measurement_model.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace semloc {
+
+namespace {
+
+constexpr double kExplainedSigmas = 2.5;  // a detection within 2.5 sigma explains a landmark
+
+}  // namespace
+
+SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const LandmarkMap> landmarks,
+                                                   std::shared_ptr<const AmclMap> map,
+                                                   const SemanticMeasurementParams& params)
+    : landmarks_(std::move(landmarks)), map_(std::move(map)), params_(params) {
+  assert(landmarks_ && map_);
+  all_ = landmarks_->All();
+  bucket_m_ = std::max(params_.max_range_m, params_.miss_range_m);
+  if (!all_.empty()) {
+    double max_x = all_.front().centroid.x, max_y = all_.front().centroid.y;
+    min_x_ = max_x;
+    min_y_ = max_y;
+    for (const Landmark& l : all_) {
+      min_x_ = std::min(min_x_, l.centroid.x);
+      min_y_ = std::min(min_y_, l.centroid.y);
+      max_x = std::max(max_x, l.centroid.x);
+      max_y = std::max(max_y, l.centroid.y);
+    }
+    cols_ = static_cast<int>((max_x - min_x_) / bucket_m_) + 1;
+    rows_ = static_cast<int>((max_y - min_y_) / bucket_m_) + 1;
+    buckets_.resize(static_cast<size_t>(cols_) * rows_);
+    for (size_t i = 0; i < all_.size(); ++i) {
+      const int cx = static_cast<int>((all_[i].centroid.x - min_x_) / bucket_m_);
+      const int cy = static_cast<int>((all_[i].centroid.y - min_y_) / bucket_m_);
+      buckets_[static_cast<size_t>(cy) * cols_ + cx].push_back(static_cast<int>(i));
+    }
+  }
+  const double c = params_.clutter_weight;
+  log_clutter_density_ = std::log(c / (params_.max_range_m * 2.0 * params_.fov_half_rad));
+  log_gauss_norm_ = -std::log(2.0 * M_PI * params_.range_sigma_m * params_.bearing_sigma_rad);
+}
+
+void SemanticMeasurementModel::GatherNear(double x, double y, std::vector<int>* out) const {
+  out->clear();
+  if (buckets_.empty()) return;
+  const int cx = static_cast<int>(std::floor((x - min_x_) / bucket_m_));
+  const int cy = static_cast<int>(std::floor((y - min_y_) / bucket_m_));
+  for (int by = std::max(0, cy - 1); by <= std::min(rows_ - 1, cy + 1); ++by) {
+    for (int bx = std::max(0, cx - 1); bx <= std::min(cols_ - 1, cx + 1); ++bx) {
+      const auto& b = buckets_[static_cast<size_t>(by) * cols_ + bx];
+      out->insert(out->end(), b.begin(), b.end());
+    }
+  }
+}
+
+double SemanticMeasurementModel::ExpectedRange(const Landmark& l, double d) const {
+  return d - params_.range_offset_fraction * std::min(l.length_m, l.width_m);
+}
+
+bool SemanticMeasurementModel::LineOfSightFree(const Vec2& from, const Landmark& l) const {
+  const OccupancyGrid& g = map_->grid;
+  const Vec2 delta = l.centroid - from;
+  const double d = delta.Norm();
+  // Stop short of the object's own footprint (the lidar maps furniture legs and bases).
+  const double reach = d - 0.5 * std::max(l.length_m, l.width_m) - 0.1;
+  if (reach <= 0.0) return true;
+  const double step = 0.5 * g.resolution_m;
+  const Vec2 dir = delta * (1.0 / d);
+  for (double s = 0.0; s < reach; s += step) {
+    const CellIndex c = g.WorldToCell(from + dir * s);
+    if (g.Inside(c.x, c.y) && CellOccupied(g.At(c.x, c.y))) return false;
+  }
+  return true;
+}
+
+double SemanticMeasurementModel::DetectionLogRatio(const SemanticObservation& z, const Pose2& x,
+                                                   bool use_bearing, bool capped) const {
+  const auto& container = landmarks_->Container(z.cls);
+  const double sr = params_.range_sigma_m, sb = params_.bearing_sigma_rad;
+  double best = 0.0;  // max over L of the unnormalized Gaussian exp(-q/2)
+  for (const Landmark& l : container) {
+    const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
+    const double dr = (z.range_m - ExpectedRange(l, std::hypot(dx, dy))) / sr;
+    double q = dr * dr;
+    if (use_bearing) {
+      const double db = NormalizeAngle(z.bearing_rad - (std::atan2(dy, dx) - x.yaw_rad)) / sb;
+      q += db * db;
+    }
+    best = std::max(best, std::exp(-0.5 * q));
+  }
+  if (best == 0.0) return 0.0;
+  // log(1 + (1 - c) N / clutter density); the bearing-free version treats the bearing as
+  // uniform over the field of view (it then cancels the clutter's angular density).
+  const double c = params_.clutter_weight;
+  const double log_n =
+      use_bearing
+          ? std::log(best) + log_gauss_norm_
+          : std::log(best) - std::log(std::sqrt(2.0 * M_PI) * sr * 2.0 * params_.fov_half_rad);
+  const double ratio = std::log1p(std::exp(std::log(1.0 - c) + log_n - log_clutter_density_));
+  return capped ? std::min(ratio, params_.max_log_ratio) : ratio;
+}
+
+double SemanticMeasurementModel::MaxDetectionLogRatio() const {
+  const double k = std::log(1.0 - params_.clutter_weight) + log_gauss_norm_ - log_clutter_density_;
+  return std::min(std::log1p(std::exp(k)), params_.max_log_ratio);
+}
+
+int SemanticMeasurementModel::SupportingDetections(std::span<const SemanticObservation> frame,
+                                                   const Pose2& x, double min_log_ratio) const {
+  int n = 0;
+  for (const SemanticObservation& z : frame) n += DetectionLogRatio(z, x, true) >= min_log_ratio;
+  return n;
+}
+
+double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObservation> frame,
+                                                    const Pose2& x) const {
+  std::vector<int> near;
+  return FrameLogLikelihood(frame, x, &near);
+}
+
+double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObservation> frame,
+                                                    const Pose2& x,
+                                                    std::vector<int>* near_buffer) const {
+  GatherNear(x.x, x.y, near_buffer);
+  const std::vector<int>& near = *near_buffer;
+  const double sr = params_.range_sigma_m, sb = params_.bearing_sigma_rad;
+  const double c = params_.clutter_weight;
+  const double k = std::log(1.0 - c) + log_gauss_norm_ - log_clutter_density_;
+  const double log_miss = std::log(1.0 - params_.detection_prob);
+  const double cos_yaw = std::cos(x.yaw_rad), sin_yaw = std::sin(x.yaw_rad);
+  double total = 0.0;
+  // Detections: maximum-likelihood correspondence among the near landmarks of the class.
+  for (const SemanticObservation& z : frame) {
+    double best_q = INFINITY;
+    for (const int i : near) {
+      const Landmark& l = all_[static_cast<size_t>(i)];
+      if (l.cls != z.cls) continue;
+      const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
+      const double dr = (z.range_m - ExpectedRange(l, std::hypot(dx, dy))) / sr;
+      // Bearing in the base frame: rotate (dx, dy) by -yaw.
+      const double bx = cos_yaw * dx + sin_yaw * dy, by = -sin_yaw * dx + cos_yaw * dy;
+      const double db = NormalizeAngle(z.bearing_rad - std::atan2(by, bx)) / sb;
+      best_q = std::min(best_q, dr * dr + db * db);
+    }
+    if (std::isfinite(best_q)) {
+      total += std::min(std::log1p(std::exp(k - 0.5 * best_q)), params_.max_log_ratio);
+    }
+  }
+  // Misses: landmarks that should be in view and that no detection of their class explains.
+  if (params_.detection_prob > 0.0) {
+    for (const int i : near) {
+      const Landmark& l = all_[static_cast<size_t>(i)];
+      const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
+      const double d = std::hypot(dx, dy);
+      if (d > params_.miss_range_m) continue;
+      const double bx = cos_yaw * dx + sin_yaw * dy, by = -sin_yaw * dx + cos_yaw * dy;
+      const double bearing = std::atan2(by, bx);
+      if (std::abs(bearing) > params_.fov_half_rad) continue;
+      const double r = ExpectedRange(l, d);
+      bool explained = false;
+      for (const SemanticObservation& z : frame) {
+        if (z.cls != l.cls) continue;
+        if (std::abs(z.range_m - r) < kExplainedSigmas * sr &&
+            std::abs(NormalizeAngle(z.bearing_rad - bearing)) < kExplainedSigmas * sb) {
+          explained = true;
+          break;
+        }
+      }
+      if (explained || !LineOfSightFree(x.Position(), l)) continue;
+      total += log_miss;
+    }
+  }
+  return total;
+}
+
+void SemanticMeasurementModel::AddLogLikelihoods(std::span<const SemanticObservation> frame,
+                                                 const ParticleSet& particles,
+                                                 std::span<float> log_likelihood) const {
+  assert(log_likelihood.size() == particles.size());
+  std::vector<int> near;
+  near.reserve(64);
+  for (size_t i = 0; i < particles.size(); ++i) {
+    log_likelihood[i] += static_cast<float>(FrameLogLikelihood(frame, particles.Pose(i), &near));
+  }
+}
+
+}  // namespace semloc

@@ -1,0 +1,83 @@
+// The semantic measurement model (issue 6, switch d): the likelihood of one frame's semantic
+// observations (Eq. 8: range r, bearing theta, label) at a particle, against the map's
+// landmark containers, in the manner of Probabilistic Robotics' feature-based models (6.6:
+// range-bearing noise, unknown correspondence resolved by maximum likelihood, 6.6.3) with
+// the two terms a real detector needs:
+//
+//   detection j   p(z_j | x) = (1 - c) max_L N(r_j - r^(L, x); sigma_r) N(theta_j - theta^(L,
+//                 x); sigma_theta) + c / (r_max 2 fov_half)
+//                 over the landmarks L of z_j's class, with r^ = |L - x| - the visible-surface
+//                 offset and theta^ = atan2(L - x) - yaw (Eq. 9); c is the clutter weight
+//                 (false positives and confused labels), uniform over the field of view;
+//   miss          each landmark that should be seen from x (in the field of view, within
+//                 miss_range_m, line of sight free on the grid) and that no detection of its
+//                 class explains: a factor 1 - p_detect.
+//
+// Log-likelihoods are returned relative to a frame of pure clutter (so a frame without
+// detections adds only miss terms), and each detection's ratio is capped at max_log_ratio:
+// the model sharpens the belief without collapsing it on a few detections (issue 6, f).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "localization/amcl_map.h"
+#include "localization/landmark_map.h"
+#include "localization/particle_set.h"
+#include "localization/semantic_observation.h"
+#include "localization/semantic_params.h"
+
+namespace semloc {
+
+class SemanticMeasurementModel {
+ public:
+  SemanticMeasurementModel(std::shared_ptr<const LandmarkMap> landmarks,
+                           std::shared_ptr<const AmclMap> map,
+                           const SemanticMeasurementParams& params);
+
+  // log p(z_j | x) - log p_clutter(z_j) for one detection, >= 0, capped at max_log_ratio
+  // when `capped`. Without use_bearing only the range counts (a pose whose heading is unknown).
+  double DetectionLogRatio(const SemanticObservation& z, const Pose2& x, bool use_bearing,
+                           bool capped = true) const;
+  // The largest value of a capped DetectionLogRatio (an exact match with bearing).
+  double MaxDetectionLogRatio() const;
+  // Detections whose log-likelihood ratio at x (range and bearing) is at least min_log_ratio:
+  // how many landmarks pin the pose down.
+  int SupportingDetections(std::span<const SemanticObservation> frame, const Pose2& x,
+                           double min_log_ratio) const;
+  // The sum over the frame's detections and the miss terms at x.
+  double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x) const;
+  // Adds FrameLogLikelihood of every particle to log_likelihood[i].
+  void AddLogLikelihoods(std::span<const SemanticObservation> frame, const ParticleSet& particles,
+                         std::span<float> log_likelihood) const;
+
+  // Whether the straight line from `from` to the landmark, up to its near side, crosses no
+  // occupied cell of the grid.
+  bool LineOfSightFree(const Vec2& from, const Landmark& l) const;
+  // The range the camera would report for landmark l seen from a point at distance d.
+  double ExpectedRange(const Landmark& l, double d) const;
+
+  const SemanticMeasurementParams& params() const { return params_; }
+  const LandmarkMap& landmarks() const { return *landmarks_; }
+
+ private:
+  // Landmarks near (x, y) (the 3 x 3 buckets around it), into *out.
+  void GatherNear(double x, double y, std::vector<int>* out) const;
+  double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x,
+                            std::vector<int>* near_buffer) const;
+
+  std::shared_ptr<const LandmarkMap> landmarks_;
+  std::shared_ptr<const AmclMap> map_;
+  SemanticMeasurementParams params_;
+  std::vector<Landmark> all_;  // every landmark, by class then id
+  // Buckets of max_range_m x max_range_m cells over the landmarks' bounds.
+  double bucket_m_ = 4.0;
+  double min_x_ = 0.0, min_y_ = 0.0;
+  int cols_ = 0, rows_ = 0;
+  std::vector<std::vector<int>> buckets_;
+  double log_clutter_density_ = 0.0;  // log (c / (r_max 2 fov_half))
+  double log_gauss_norm_ = 0.0;       // log (1 / (2 pi sigma_r sigma_theta))
+};
+
+}  // namespace semloc

@@ -1,0 +1,124 @@
+// Parameters of semantic-landmark global localization: the paper's Algorithm 2 (`semantic`)
+// and the switches a-f of `semantic+` (issue 6) plus g (late landmark part). Read and checked
+// once, at the edge (ParseSemanticParams / CheckSemanticParams); the samplers and models
+// trust them.
+//
+// YAML: an optional `semantic:` block in the same file as the AMCL parameters (`semloc
+// localize --params P.yaml`); the AMCL reader skips that key. Keys are the field names
+// below; `measurement:` is a nested block with the names of SemanticMeasurementParams.
+//
+//   semantic:
+//     epsilon: 0.6667
+//     ring_sigma_m: 0.25
+//     heading_from_bearing: true
+//     measurement: { range_sigma_m: 0.35 }
+#pragma once
+
+#include <string>
+
+namespace semloc {
+
+class YamlField;
+
+// (d) The semantic measurement model (semantic_measurement_model.h).
+struct SemanticMeasurementParams {
+  // Range and bearing noise of one detection against its landmark. The observed range (Eq.
+  // 10) is the mean distance of the object's visible points, so it differs from the distance
+  // to the landmark's centroid by up to half the object's depth (0.2-0.5 m for furniture)
+  // plus the D435's depth error (2 % at 2 m): 0.35 m. The bearing of the visible points'
+  // centroid is off the footprint centroid (a sofa seen in part from 1 m): 0.15 rad. On the
+  // paper world's start poses the simulated camera gives a range error of median -0.14 m,
+  // 16-84 % quantiles -0.46..+0.04 m, and a bearing error of -0.18..+0.06 rad
+  // (notes/semantic_results.md).
+  double range_sigma_m = 0.35;
+  double bearing_sigma_rad = 0.15;
+  // The observed range is short of the centroid distance by about this fraction of the
+  // landmark's smaller footprint side (its near half is what the camera sees): expected range
+  // = |landmark - x| - range_offset_fraction * min(length, width).
+  double range_offset_fraction = 0.25;
+  // Mixture weight of a clutter detection (false positive or confused label), uniform over
+  // the camera's range and field of view (Probabilistic Robotics 6.6: a z_rand for features).
+  // 0.1: the segmentation model's 5 % confusions plus its false positives.
+  double clutter_weight = 0.1;
+  // Miss term: a map landmark inside the predicted field of view, within miss_range_m and
+  // with a free line of sight on the grid, that no detection of its class explains multiplies
+  // the likelihood by (1 - detection_prob). 0.6: the simulated network's detection rate for
+  // mid-size furniture at 1-3 m (segmentation_model.h). The bound keeps far and small
+  // objects, which are often missed, out of the term.
+  double detection_prob = 0.6;
+  double miss_range_m = 3.0;
+  // The camera's horizontal half field of view and maximum range (D435 colour: 69 deg
+  // horizontal, used to 4 m; rgbd_camera.h).
+  double fov_half_rad = 0.6;
+  double max_range_m = 4.0;
+  // Each detection's log-likelihood ratio against clutter is capped at this value (log 20):
+  // one detection can favour a pose by a factor 20 at most, so a few confident detections do
+  // not collapse the belief before the laser has had its say (in the spirit of f;
+  // the cap holds whether or not ambiguity_guard is on).
+  double max_log_ratio = 3.0;
+};
+
+struct SemanticParams {
+  // --- Algorithm 2 (section 3.5) -------------------------------------------------------
+  // Line 1: N = epsilon M landmark particles, M - N uniform. The paper's experiment: M =
+  // 6000, 2000 uniform and 4000 semantic, epsilon = 2/3.
+  double epsilon = 2.0 / 3.0;
+  // Eq. 12: the ring's radial dispersion delta ~ N(0, sigma), truncated to (-3 sigma, 3
+  // sigma). The paper gives no value; 0.25 m is the spread of the observed range about the
+  // landmark distance that the simulated camera shows (range_sigma_m's reasons, less the
+  // systematic part).
+  double ring_sigma_m = 0.25;
+  // Lines 7-10 as written: the ring's radius is the observed range r (Eq. 10), x is uniform
+  // in [x_l - r, x_l + r] and y = y_l +- sqrt(r^2 - (x - x_l)^2), which crowds the ring's left
+  // and right ends. false (semantic+): a uniform angle, and the radius corrected for the
+  // visible-surface offset of the observed range (measurement.range_offset_fraction).
+  bool paper_ring = true;
+
+  // --- semantic+ (issue 6, item 3) -----------------------------------------------------
+  // (a) heading from the bearing: yaw = atan2(landmark - p) - bearing + N(0, heading_sigma).
+  bool heading_from_bearing = false;
+  double heading_sigma_rad = 0.1;
+  // (b) ring agreement: each kept sample is drawn from agreement_candidates ring samples in
+  // proportion to how well the other observations fit it (sampling importance resampling).
+  bool ring_agreement = false;
+  int agreement_candidates = 64;
+  // (c) reject samples closer than clearance_m to an obstacle (or off the free space) and
+  // samples whose line of sight to the landmark crosses an occupied cell.
+  bool reject_blocked = false;
+  double clearance_m = 0.1;
+  int max_rejections = 20;  // tries per sample before the landmark pair is given up
+  // (d) the semantic measurement model in every filter update.
+  bool measurement_model = false;
+  SemanticMeasurementParams measurement;
+  // (e) Augmented MCL's injected poses from the semantic proposal of the latest frame.
+  // Recovery needs recovery_alpha_slow / fast > 0; when both are 0 the ROS wiki's 0.001 and
+  // 0.1 are used.
+  bool semantic_recovery = false;
+  // (g) late landmark part: when the first frame made no pair (Algorithm 2 fell back to
+  // uniform, as for most starts facing a wall), the first later frame with a pair replaces
+  // epsilon of the particles by draws of its proposal, as Algorithm 2 would have at the start.
+  bool late_landmark_part = false;
+  // (f) honesty under ambiguity: keep the twins of the estimate alive (poses where the same
+  // landmarks sit at the same ranges and bearings and the laser fits as well), so the
+  // filter stays multimodal and Max_weight stays below 0.99 until something tells them apart.
+  bool ambiguity_guard = false;
+  // Share of the particles seeded at each missing twin, and the twin's laser+semantic
+  // log-likelihood deficit (per update) below which it counts as indistinguishable.
+  // twin_separation_m: how far from the estimate a twin must be (beyond one cluster).
+  double twin_share = 0.05;
+  double twin_max_log_deficit = 2.0;
+  double twin_separation_m = 1.5;
+};
+
+// Algorithm 2 as the paper runs it (all switches off).
+SemanticParams PaperSemanticParams();
+// semantic+: every switch a-g on, uniform ring angles.
+SemanticParams SemanticPlusParams();
+
+// Reads a `semantic:` block over `defaults`; unknown keys, wrong types and out-of-range
+// values throw InputError naming file:line: field.
+SemanticParams ParseSemanticParams(const YamlField& block, SemanticParams defaults);
+// Range checks for parameters built in code; throws InputError naming `source`.
+void CheckSemanticParams(const SemanticParams& p, const std::string& source);
+
+}  // namespace semloc
