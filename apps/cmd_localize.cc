@@ -16,6 +16,7 @@
 #include "robot/odometry_motion_model.h"
 #include "sim/experiment.h"
 #include "sim/localization_trial.h"
+#include "sim/trial_video.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
 #include "worlds/world_io.h"
@@ -35,7 +36,46 @@ struct LocalizeOptions {
   double max_sim_time_s = 300;
   double odom_alpha = 0.02;  // log replay: noise on corrected-pose increments
   int start_scan = 0;        // log replay: index of the scan the filter starts at
+  // Videos and snapshots (simulated trials).
+  std::string video, snapshots, at, compare;
+  std::string video_size = "1280x720";
+  double video_fps = 10.0;
 };
+
+std::vector<int> ParseIterations(const std::string& text) {
+  std::vector<int> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      size_t used = 0;
+      const int i = std::stoi(item, &used);
+      if (used != item.size() || i < 0) throw std::invalid_argument(item);
+      v.push_back(i);
+    } catch (const std::exception&) {
+      throw InputError("command line", 0, "--at",
+                       "expected iterations I,J,K (non-negative integers), got '" + text + "'");
+    }
+  }
+  if (v.empty()) throw InputError("command line", 0, "--at", "no iteration given");
+  return v;
+}
+
+TopDownRenderParams ParseVideoSize(const std::string& text) {
+  TopDownRenderParams p;
+  int w = 0, h = 0;
+  char x = 0;
+  std::stringstream ss(text);
+  if (!(ss >> w >> x >> h) || x != 'x' || !ss.eof() || w < 64 || h < 64 || w > 7680 || h > 4320 ||
+      w % 4 != 0 || h % 2 != 0) {
+    throw InputError("command line", 0, "--video-size",
+                     "expected WIDTHxHEIGHT, width a multiple of 4, height even, got '" + text + "'");
+  }
+  p.width = w;
+  p.height = h;
+  CheckTopDownRender(p);
+  return p;
+}
 
 Pose2 ParseStart(const std::string& text) {
   std::vector<double> v;
@@ -90,8 +130,56 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   if (RoomContaining(setup.world(), start.Position()) < 0) {
     throw InputError("command line", 0, "--start", "the start lies outside every room");
   }
+  // Videos and snapshots: checked (and folders created) before the trial runs.
+  const bool recording = !o.video.empty() || !o.snapshots.empty();
+  if (!o.snapshots.empty() && o.at.empty()) {
+    throw InputError("command line", 0, "--at", "--snapshots needs --at I,J,K");
+  }
+  if (!o.at.empty() && o.snapshots.empty()) {
+    throw InputError("command line", 0, "--snapshots", "--at needs --snapshots DIR");
+  }
+  if (!o.compare.empty() && o.video.empty()) {
+    throw InputError("command line", 0, "--compare", "--compare needs --video");
+  }
+  if (!(o.video_fps > 0 && o.video_fps <= 120)) {
+    throw InputError("command line", 0, "--video-fps", "must be in (0, 120]");
+  }
+  TrialVideoOptions vo;
+  vo.video_path = o.video;
+  vo.fps = o.video_fps;
+  vo.snapshot_dir = o.snapshots;
+  if (!o.at.empty()) vo.snapshot_iterations = ParseIterations(o.at);
+  vo.render = ParseVideoSize(o.video_size);
+  // The landmarks drawn in the picture: the map bundle's, when it has them.
+  std::shared_ptr<const LandmarkMap> shown = setup.landmarks();
+  const std::string sem = (std::filesystem::path(o.map_dir) / "semantic.yaml").string();
+  if (recording && !shown && std::filesystem::exists(sem)) {
+    shown = std::make_shared<const LandmarkMap>(LoadLandmarkMap(sem));
+  }
   SemanticLocalizerStats st;
-  const TrialRecord rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st);
+  TrialRecord rec;
+  if (!o.compare.empty()) {
+    // Side by side: --compare METHOD on the left, --method on the right, the same trial.
+    CheckMethodAvailable(o.compare, "command line", "--compare");
+    const TrialSetup left_setup(so, {o.compare});
+    if (!shown) shown = left_setup.landmarks();
+    SideBySideRecorder recorder(setup.grid(), shown.get(), o.compare, o.method, vo);
+    const TrialRecord left = left_setup.RunFrom(o.compare, o.particles, o.trial, trial_seed,
+                                                start, nullptr, recorder.LeftObserver());
+    rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st,
+                        recorder.RightObserver());
+    recorder.Close();
+    std::cerr << o.compare << " (left): "
+              << (left.summary.success ? "success" : (left.summary.converged ? "WRONG convergence"
+                                                                            : "not converged"))
+              << " after " << left.summary.iterations << " updates\n";
+  } else if (recording) {
+    TrialRecorder recorder(setup.grid(), shown.get(), o.method, vo);
+    rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st, recorder.Observer());
+    recorder.Close();
+  } else {
+    rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st);
+  }
   TrialResult r;
   r.method = rec.method;
   r.particles = rec.particles;
@@ -194,6 +282,14 @@ void AddLocalizeCommands(CLI::App& app) {
       ->capture_default_str();
   loc->add_option("--start-scan", o.start_scan,
                   "Log replay: index into the log's scans where the replay begins (uniform start)")
+      ->capture_default_str();
+  loc->add_option("--video", o.video, "Write an H.264 MP4 of the trial (simulated trials)");
+  loc->add_option("--snapshots", o.snapshots, "Write PNG snapshots into this folder (with --at)");
+  loc->add_option("--at", o.at, "Snapshot iterations I,J,K (0: the initial belief)");
+  loc->add_option("--compare", o.compare,
+                  "With --video: run this method too from the same start, side by side (left)");
+  loc->add_option("--video-size", o.video_size, "Video frame size WxH")->capture_default_str();
+  loc->add_option("--video-fps", o.video_fps, "Video frames per second (one per update)")
       ->capture_default_str();
   loc->add_option("--report", o.report, "Report JSON")->required();
   loc->callback([] {

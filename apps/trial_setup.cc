@@ -134,13 +134,15 @@ TrialRecord TrialSetup::Run(const std::string& method, int particles, int trial,
 
 TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int trial,
                                 uint64_t trial_seed, const Pose2& start,
-                                SemanticLocalizerStats* stats) const {
+                                SemanticLocalizerStats* stats,
+                                const TrialObserver& observer) const {
   const AmclParams p = MethodAmclParams(method, particles);
   TrialParams tp;
   tp.max_iterations = options_.max_iterations;
   tp.max_sim_time_s = options_.max_sim_time_s;
   LocalizationTrial t(world_, map_, sim_params_, p, start, trial_seed, tp);
   t.SetMethodName(method);
+  if (observer) t.SetObserver(observer);
   std::shared_ptr<SemanticLocalizer> localizer;
   if (const SemanticParams* s = MethodSemanticParams(method)) {
     localizer = std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a);

@@ -45,12 +45,17 @@ class TrialSetup {
   // Safe to call from several threads at once. `stats`, when given, receives the semantic
   // localizer's counters (semantic methods only).
   TrialRecord Run(const std::string& method, int particles, int trial, uint64_t trial_seed) const;
+  // `observer`, when given, sees the initial belief and every filter update (videos).
   TrialRecord RunFrom(const std::string& method, int particles, int trial, uint64_t trial_seed,
-                      const Pose2& start, SemanticLocalizerStats* stats = nullptr) const;
+                      const Pose2& start, SemanticLocalizerStats* stats = nullptr,
+                      const TrialObserver& observer = {}) const;
 
   Pose2 StartPose(int trial, uint64_t trial_seed) const;
   const World& world() const { return world_; }
   const SimulationParams& sim_params() const { return sim_params_; }
+  const OccupancyGrid& grid() const { return map_->grid; }
+  // The landmark map when one was loaded (semantic methods), else null.
+  const std::shared_ptr<const LandmarkMap>& landmarks() const { return landmarks_; }
   // The AMCL parameters a method runs with at `particles` (0: the file's max_particles).
   AmclParams MethodAmclParams(const std::string& method, int particles) const;
   const SemanticParams* MethodSemanticParams(const std::string& method) const;

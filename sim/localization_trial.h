@@ -30,12 +30,14 @@ struct TrialParams {
   double wander_cruise_v_mps = 0.2;
 };
 
-// What a trial hands to the caller after every filter update (videos, snapshots).
+// What a trial hands to the caller once with the initial belief (iteration 0) and after every
+// filter update (videos, snapshots).
 struct TrialFrame {
   int iteration = 0;
   double sim_time_s = 0.0;
   const Amcl* filter = nullptr;
   const Simulation* sim = nullptr;
+  const RgbdFrame* camera = nullptr;  // the latest camera frame (semantic methods), else null
 };
 
 struct TrialResult {

@@ -98,7 +98,8 @@ void TrialRecorder::Record(const TrialFrame& frame) {
   const bool snapshot =
       !options_.snapshot_dir.empty() && Listed(options_.snapshot_iterations, frame.iteration);
   if (!video_ && !snapshot) return;
-  const TopDownScene scene = MakeTopDownScene(frame, grid_, landmarks_, method_, &scan_, camera_);
+  const TopDownScene scene = MakeTopDownScene(frame, grid_, landmarks_, method_, &scan_,
+                                                frame.camera ? frame.camera : camera_);
   const cv::Mat& image = renderer_.Render(scene);
   if (video_) video_->Write(image);
   if (snapshot) {
@@ -134,7 +135,8 @@ SideBySideRecorder::~SideBySideRecorder() = default;
 
 void SideBySideRecorder::RecordLeft(const TrialFrame& frame) {
   const TopDownScene scene =
-      MakeTopDownScene(frame, grid_, landmarks_, left_method_, &scan_, camera_);
+      MakeTopDownScene(frame, grid_, landmarks_, left_method_, &scan_,
+                       frame.camera ? frame.camera : camera_);
   const cv::Mat& panel = renderer_.Render(scene);
   std::vector<uchar> png;
   cv::imencode(".png", panel, png, {cv::IMWRITE_PNG_COMPRESSION, 1});
@@ -156,7 +158,8 @@ void SideBySideRecorder::Emit(const cv::Mat& left, const cv::Mat& right, int ite
 void SideBySideRecorder::RecordRight(const TrialFrame& frame) {
   if (last_left_.empty()) throw std::logic_error("SideBySideRecorder: no left trial recorded");
   const TopDownScene scene =
-      MakeTopDownScene(frame, grid_, landmarks_, right_method_, &scan_, camera_);
+      MakeTopDownScene(frame, grid_, landmarks_, right_method_, &scan_,
+                       frame.camera ? frame.camera : camera_);
   renderer_.Render(scene).copyTo(last_right_);
   cv::Mat left = last_left_;
   int iteration = frame.iteration;
