@@ -28,6 +28,7 @@ void AddLocalizeCommands(CLI::App& app);
 void AddMapCommands(CLI::App& app);
 void AddExperimentCommands(CLI::App& app);
 void AddScenarioCommands(CLI::App& app);
+void AddDemoCommands(CLI::App& app);
 
 // The command line as typed (arguments joined by spaces, quoted where they need it), for
 // reports that say which command produced them.

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   semloc::cli::AddMapCommands(app);
   semloc::cli::AddExperimentCommands(app);
   semloc::cli::AddScenarioCommands(app);
+  semloc::cli::AddDemoCommands(app);
   semloc::cli::SetCommandLine(argc, argv);
   try {
     app.parse(argc, argv);

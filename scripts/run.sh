@@ -21,15 +21,9 @@ build() {  # build DIR [cmake args...]
 case "$mode" in
   demo)
     build build
-    out=out/demo
-    mkdir -p "$out"
-    ./build/apps/semloc world generate --template paper --seed 1 -o "$out/paper.yaml"
-    ./build/apps/semloc world render "$out/paper.yaml" -o "$out/paper.png"
-    ./build/apps/semloc world rasterize "$out/paper.yaml" -o "$out/paper_map"
-    ./build/apps/semloc world generate --template hotel --rooms 200 --similarity 0.5 --seed 3 \
-      --people 10 -o "$out/hotel200.yaml"
-    ./build/apps/semloc world render "$out/hotel200.yaml" -o "$out/hotel200.png"
-    echo "demo: wrote $out/paper.png, $out/paper_map/map.pgm, $out/hotel200.png"
+    # The paper's world, its semantic map, amcl vs semantic+ side by side: video, snapshots,
+    # semantic map picture and report.md in out/demo (README, "Two commands").
+    ./build/apps/semloc demo -o out/demo
     ;;
   test)
     build build

@@ -318,3 +318,25 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
 
 }  // namespace
 }  // namespace semloc
+
+namespace semloc {
+namespace {
+
+TEST(CliDemo, WritesVideoSnapshotsMapAndReport) {
+  testing::TempDir d("demo");
+  const auto r = testing::RunCli("demo -o " + d.File("out"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"amcl_vs_semantic+.mp4", "semantic_map.png", "paper.png", "report.md",
+                        "amcl.json", "semantic+.json", "snapshots/amcl_vs_semantic+_0000.png",
+                        "snapshots/amcl_vs_semantic+_0040.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(d.File(std::string("out/") + f))) << f;
+  }
+  cv::VideoCapture video(d.File("out/amcl_vs_semantic+.mp4"));
+  ASSERT_TRUE(video.isOpened());
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_WIDTH), 1280);
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_HEIGHT), 720);
+  EXPECT_NE(testing::ReadFile(d.File("out/report.md")).find("semantic+"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace semloc
