@@ -298,7 +298,7 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
   TrialVideoOptions opt;
   opt.video_path = dir.File("trial/amcl.mp4");
   opt.snapshot_dir = dir.File("snaps");
-  opt.snapshot_iterations = {2, 5};
+  opt.snapshot_iterations = {0, 2, 5};  // 0: the initial belief
   opt.render.width = 640;
   opt.render.height = 360;
   TrialRecorder recorder(grid, &landmarks, "amcl", opt);
@@ -306,14 +306,16 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
   trial.SetObserver(recorder.Observer());
   const TrialResult result = trial.Run();
   recorder.Close();
-  EXPECT_EQ(recorder.frames_recorded(), result.summary.iterations);
-  ASSERT_EQ(recorder.snapshots_written().size(), 2u);
-  EXPECT_EQ(recorder.snapshots_written()[1], SnapshotPath(opt.snapshot_dir, "amcl", 5));
+  // One frame for the initial belief, then one per filter update.
+  EXPECT_EQ(recorder.frames_recorded(), result.summary.iterations + 1);
+  ASSERT_EQ(recorder.snapshots_written().size(), 3u);
+  EXPECT_EQ(recorder.snapshots_written()[0], SnapshotPath(opt.snapshot_dir, "amcl", 0));
+  EXPECT_EQ(recorder.snapshots_written()[2], SnapshotPath(opt.snapshot_dir, "amcl", 5));
   const cv::Mat snap = cv::imread(recorder.snapshots_written()[0]);
   EXPECT_EQ(snap.size(), cv::Size(640, 360));
   cv::VideoCapture cap(opt.video_path, cv::CAP_FFMPEG);
   ASSERT_TRUE(cap.isOpened());
-  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), result.summary.iterations);
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), result.summary.iterations + 1);
 }
 
 }  // namespace
