@@ -13,7 +13,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 semloc="${1:-$here/../build/apps/semloc}"
-out="${2:-$(mktemp -d /tmp/semloc_intel.XXXXXX)}"
+out="${2:-$(mktemp -d)}"
 log="${LOG:-/work/shared/data/carmen/intel-corrected.log.gz}"
 particles="${PARTICLES:-10000}"
 params="${PARAMS:-$here/intel_amcl.yaml}"

@@ -45,13 +45,8 @@ CameraBenchResult RunCameraBench(const CameraBenchOptions& o) {
   const World world = GenerateWorld(gp);
   SimulationParams sp;
   sp.lidar = LidarParamsFor(sp.robot);
-  const PhysicsWorld probe(world, sp.robot);
-  Rng pose_rng(o.seed, 0xca3e7a);
-  const Pose2 start = DrawFreePose(world, probe, pose_rng);
-  Simulation sim(world, sp, start, o.seed);
-  WanderParams wp;
-  wp.seed = o.seed;
-  sim.SetController(std::make_unique<WanderController>(sp.robot, wp));
+  const auto owned = MakeWanderingSimulation(world, sp, o.seed, 0xca3e7a);
+  Simulation& sim = *owned;
 
   RgbdCameraParams cp = RgbdCameraParamsFor(sp.robot);
   cp.intrinsics = D435Intrinsics(o.width, o.height);

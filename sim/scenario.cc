@@ -221,6 +221,19 @@ Pose2 DrawFreePose(const World& world, const PhysicsWorld& physics, Rng& rng, do
   throw std::runtime_error("no free start pose found in the world");
 }
 
+std::unique_ptr<Simulation> MakeWanderingSimulation(const World& world,
+                                                    const SimulationParams& params,
+                                                    uint64_t seed, uint64_t pose_stream) {
+  const PhysicsWorld probe(world, params.robot);
+  Rng rng(seed, pose_stream);
+  const Pose2 start = DrawFreePose(world, probe, rng);
+  auto sim = std::make_unique<Simulation>(world, params, start, seed);
+  WanderParams wp;
+  wp.seed = seed;
+  sim->SetController(std::make_unique<WanderController>(params.robot, wp));
+  return sim;
+}
+
 std::unique_ptr<Controller> MakeController(const Scenario& s, const Pose2& start) {
   const ControllerSpec& c = s.controller;
   switch (c.type) {

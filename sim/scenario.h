@@ -56,6 +56,12 @@ LidarParams ParseLidarParams(const YamlField& f, LidarParams defaults);
 Pose2 DrawFreePose(const World& world, const PhysicsWorld& physics, Rng& rng,
                    double clearance_m = 0.05);
 
+// A robot wandering `world` (WanderController with `seed`) from a free pose drawn from the
+// stream (seed, pose_stream): the set-up of the speed benchmarks.
+std::unique_ptr<Simulation> MakeWanderingSimulation(const World& world,
+                                                    const SimulationParams& params,
+                                                    uint64_t seed, uint64_t pose_stream);
+
 // The controller a scenario asks for, ready to run from `start`.
 std::unique_ptr<Controller> MakeController(const Scenario& scenario, const Pose2& start);
 

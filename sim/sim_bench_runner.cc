@@ -19,13 +19,8 @@ SimBenchResult RunSimBench(const SimBenchOptions& o) {
   const World world = GenerateWorld(gp);
   SimulationParams sp;
   sp.lidar = LidarParamsFor(sp.robot);
-  const PhysicsWorld probe(world, sp.robot);
-  Rng rng(o.seed, 0x57a27);
-  const Pose2 start = DrawFreePose(world, probe, rng);
-  Simulation sim(world, sp, start, o.seed);
-  WanderParams wp;
-  wp.seed = o.seed;
-  sim.SetController(std::make_unique<WanderController>(sp.robot, wp));
+  const auto owned = MakeWanderingSimulation(world, sp, o.seed, 0x57a27);
+  Simulation& sim = *owned;
 
   SimBenchResult r;
   Pose2 previous = sim.TruePose();
