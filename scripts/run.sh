@@ -31,7 +31,8 @@ case "$mode" in
     ;;
   sanitize)
     build build-asan -DSEMLOC_SANITIZE=ON -DSEMLOC_BUILD_BENCH=OFF
-    # Mesa's llvmpipe keeps allocations for the process lifetime; they are not ours.
+    # Mesa's llvmpipe keeps allocations for the process lifetime; they are not ours. Processes
+    # that start GL run the leak check once before Mesa starts (render/egl_context.cc).
     (cd build-asan && ASAN_OPTIONS=detect_leaks=1 \
       LSAN_OPTIONS=suppressions="$PWD/../scripts/lsan_mesa.supp" \
       UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j "$jobs")
