@@ -93,9 +93,8 @@ class SemanticLocalizer {
   LandmarkRingProposal proposal_;
   Rng rng_;  // initialisation and twin search
   ObservationSource source_;
-  bool landmark_part_missing_ = false;
-  std::vector<float> semantic_ll_;  // (d) one frame's log-likelihoods (reused)  // (g): the initial
-                                    // belief fell back to uniform
+  bool landmark_part_missing_ = false;  // (g): the initial belief fell back to uniform
+  std::vector<float> semantic_ll_;      // (d) one frame's log-likelihoods (reused)
   SemanticLocalizerStats stats_;
 };
 
