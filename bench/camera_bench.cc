@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "bench/hotel_fixtures.h"
 #include "render/camera_renderer.h"
 #include "robot/rgbd_frame.h"
 #include "robot/robot_description.h"
@@ -20,32 +21,7 @@
 namespace semloc {
 namespace {
 
-const World& Hotel40() {
-  static const World world = [] {
-    GeneratorParams p;
-    p.template_name = "hotel";
-    p.rooms = 40;
-    p.people = 10;
-    p.seed = 1;
-    return GenerateWorld(p);
-  }();
-  return world;
-}
-
-// The first free pose along the first corridor, 2 m in, looking along it.
-Pose2 CorridorPose(const World& w, const PhysicsWorld& physics) {
-  for (const Room& room : w.rooms) {
-    if (room.type != "corridor") continue;
-    const Aabb b = PolygonBounds(room.polygon);
-    const bool along_x = b.max.x - b.min.x > b.max.y - b.min.y;
-    for (double s = 2.0; s < 30.0; s += 0.1) {
-      const Pose2 p = along_x ? Pose2{b.min.x + s, 0.5 * (b.min.y + b.max.y), 0.0}
-                              : Pose2{0.5 * (b.min.x + b.max.x), b.min.y + s, M_PI / 2};
-      if (physics.PoseIsFree(p, 0.1)) return p;
-    }
-  }
-  throw std::runtime_error("no free corridor pose in the hotel");
-}
+const World& Hotel40() { return BenchHotel(40, 10); }
 
 // Mesa reads LP_NUM_THREADS when the first EGL display is initialized.
 void SingleThreadedLlvmpipe() { ::setenv("LP_NUM_THREADS", "0", 0); }

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "bench/hotel_fixtures.h"
 #include "robot/laser_scan.h"
 #include "robot/robot_description.h"
 #include "sim/lidar.h"
@@ -24,32 +25,7 @@
 namespace semloc {
 namespace {
 
-const World& Hotel200() {
-  static const World world = [] {
-    GeneratorParams p;
-    p.template_name = "hotel";
-    p.rooms = 200;
-    p.people = 20;
-    p.seed = 1;
-    return GenerateWorld(p);
-  }();
-  return world;
-}
-
-// The first free pose along the centre line of the first corridor, 2 m in, heading along it.
-Pose2 CorridorPose(const World& w, const PhysicsWorld& physics) {
-  for (const Room& room : w.rooms) {
-    if (room.type != "corridor") continue;
-    const Aabb b = PolygonBounds(room.polygon);
-    const bool along_x = b.max.x - b.min.x > b.max.y - b.min.y;
-    for (double s = 2.0; s < 30.0; s += 0.1) {
-      const Pose2 p = along_x ? Pose2{b.min.x + s, 0.5 * (b.min.y + b.max.y), 0.0}
-                              : Pose2{0.5 * (b.min.x + b.max.x), b.min.y + s, M_PI / 2};
-      if (physics.PoseIsFree(p, 0.1)) return p;
-    }
-  }
-  throw std::runtime_error("no free corridor pose in the hotel");
-}
+const World& Hotel200() { return BenchHotel(200, 20); }
 
 // 64 free poses all over the hotel (rooms and corridors), where a wandering robot would scan.
 std::vector<Pose2> FreePoses(const World& w, const PhysicsWorld& physics) {
