@@ -28,7 +28,9 @@ struct SemanticMapBuildParams {
   uint64_t seed = 0;
   double camera_hz = 3.0;       // frames used for the semantic layer per second
   std::string camera_preset = "d435_320x240";  // what the mapper needs; 640x480 also works
-  double max_sim_time_s = 7200;  // a safety cap on the tour
+  // A safety cap on the tour against a controller that never finishes; a 100-room hotel
+  // takes about 3 h of simulated time (2.5 min of wall time).
+  double max_sim_time_s = 86400;
   double resolution_m = 0.05;
   ScanMatchedMappingParams mapping;
   SemanticObservationParams observation;
