@@ -89,8 +89,13 @@ void OccupancyMapper::ExtractWindow(const Aabb& bounds, double occupied_thresh,
       window->observed[static_cast<size_t>(gy - lo.y) * static_cast<size_t>(window->width) +
                        static_cast<size_t>(gx - lo.x)] = 1;
       if (!(log_odds_[o] > l_occupied)) continue;
-      window->obstacles.push_back(CellCorner({gx, gy}) + Vec2{0.5 * params_.resolution_m,
-                                                              0.5 * params_.resolution_m});
+      // The mean of the cell's hits: where in the cell the surface lies (the centre for a
+      // cell with none, which a scan only marks occupied through a hit anyway).
+      const float count = hit_count_[o];
+      window->obstacles.push_back(
+          CellCorner({gx, gy}) +
+          (count > 0.0f ? Vec2{hit_sum_x_[o] / count, hit_sum_y_[o] / count}
+                        : Vec2{0.5 * params_.resolution_m, 0.5 * params_.resolution_m}));
     }
   }
 }
@@ -119,14 +124,21 @@ void OccupancyMapper::EnsureCovers(CellIndex lo, CellIndex hi) {
   const int nw = nx1 - nx0 + 1, nh = ny1 - ny0 + 1;
   std::vector<float> log_odds(static_cast<size_t>(nw) * static_cast<size_t>(nh), 0.0f);
   std::vector<uint32_t> last_scan(log_odds.size(), 0);
+  std::vector<float> sx(log_odds.size(), 0.0f), sy(log_odds.size(), 0.0f), sn(log_odds.size(), 0.0f);
   for (int y = 0; y < height_; ++y) {
     const ptrdiff_t from = static_cast<ptrdiff_t>(y) * width_;
     const ptrdiff_t to = static_cast<ptrdiff_t>(y0_ + y - ny0) * nw + (x0_ - nx0);
     std::copy_n(log_odds_.begin() + from, width_, log_odds.begin() + to);
     std::copy_n(last_scan_.begin() + from, width_, last_scan.begin() + to);
+    std::copy_n(hit_sum_x_.begin() + from, width_, sx.begin() + to);
+    std::copy_n(hit_sum_y_.begin() + from, width_, sy.begin() + to);
+    std::copy_n(hit_count_.begin() + from, width_, sn.begin() + to);
   }
   log_odds_ = std::move(log_odds);
   last_scan_ = std::move(last_scan);
+  hit_sum_x_ = std::move(sx);
+  hit_sum_y_ = std::move(sy);
+  hit_count_ = std::move(sn);
   x0_ = nx0;
   y0_ = ny0;
   width_ = nw;
@@ -193,9 +205,11 @@ void OccupancyMapper::Integrate(const LaserScan& scan, const Pose2& base_pose) {
       hit = true;
     }
     const double a = laser.yaw_rad + scan.BeamAngle(i);
-    const CellIndex end = LatticeCell(
-        {laser.x + length_m * std::cos(a), laser.y + length_m * std::sin(a)});
-    rays_.push_back({end.x, end.y, hit});
+    const Vec2 e{laser.x + length_m * std::cos(a), laser.y + length_m * std::sin(a)};
+    const CellIndex end = LatticeCell(e);
+    const Vec2 corner = CellCorner(end);
+    rays_.push_back({end.x, end.y, hit, static_cast<float>(e.x - corner.x),
+                     static_cast<float>(e.y - corner.y)});
     lo = {std::min(lo.x, end.x), std::min(lo.y, end.y)};
     hi = {std::max(hi.x, end.x), std::max(hi.y, end.y)};
   }
@@ -218,6 +232,9 @@ void OccupancyMapper::Integrate(const LaserScan& scan, const Pose2& base_pose) {
   for (const Ray& ray : rays_) {
     if (!ray.hit) continue;
     const size_t o = Offset(ray.x1, ray.y1);
+    hit_sum_x_[o] += ray.ex;
+    hit_sum_y_[o] += ray.ey;
+    hit_count_[o] += 1.0f;
     if (last_scan_[o] == scan_number_) continue;
     last_scan_[o] = scan_number_;
     log_odds_[o] = std::min(l_max_, log_odds_[o] + l_hit_);

@@ -67,7 +67,8 @@ struct OccupancyMapperParams {
 void CheckOccupancyMapperParams(const OccupancyMapperParams& params, const std::string& source);
 
 // A window of a map as a scan matcher reads it: which cells were ever observed, and the
-// obstacles as points (the centres of the occupied cells).
+// obstacles as points, one per occupied cell: the mean of the end points of the beams that
+// hit it (where in the cell the surface lies; the cell centre is up to half a cell off it).
 struct MapWindow {
   Vec2 origin;  // lower-left corner of cell (0, 0)
   double resolution_m = 0.05;
@@ -148,6 +149,8 @@ class OccupancyMapper {
   std::vector<float> log_odds_;
   // The number of the last scan that updated the cell (0: never observed).
   std::vector<uint32_t> last_scan_;
+  // Per cell: the sum of its hits' end points relative to its lower-left corner, their number.
+  std::vector<float> hit_sum_x_, hit_sum_y_, hit_count_;
   uint32_t scan_number_ = 0;
   size_t scans_ = 0;
   // Bounding box of the observed lattice cells (valid once scans_ > 0 and observed_ is set).
@@ -157,6 +160,7 @@ class OccupancyMapper {
   struct Ray {
     int x1, y1;
     bool hit;
+    float ex, ey;  // the end point relative to its cell's lower-left corner
   };
   std::vector<Ray> rays_;
 };

@@ -59,6 +59,13 @@ void CheckScanMatcherParams(const ScanMatcherParams& p, const std::string& sourc
     fail("gn_rotation_weight", "must be a finite number >= 0");
   }
   if (!PositiveFinite(p.gn_prior_radius_m)) fail("gn_prior_radius_m", "must be > 0");
+  if (!PositiveFinite(p.surface_radius_m)) fail("surface_radius_m", "must be > 0");
+  if (!(std::isfinite(p.surface_half_length_m) && p.surface_half_length_m >= 0.0)) {
+    fail("surface_half_length_m", "must be a finite distance >= 0");
+  }
+  if (!(p.surface_flatness >= 0.0 && p.surface_flatness <= 1.0)) {
+    fail("surface_flatness", "must lie in [0, 1]");
+  }
 }
 
 ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params) {}
@@ -94,22 +101,73 @@ void ScanMatcher::SetMap(const MapWindow& map) {
   coarse_.assign(n, 0.0f);
   if (n == 0) return;
 
-  // Each point claims the cells within the field's reach whose centre it is nearest to.
+  // Per cell the obstacle point in it (one per occupied cell).
+  cell_point_.assign(n, -1);
+  for (size_t k = 0; k < obstacles_.size(); ++k) {
+    const int cx = static_cast<int>(std::floor((obstacles_[k].x - origin_.x) / resolution_m_));
+    const int cy = static_cast<int>(std::floor((obstacles_[k].y - origin_.y) / resolution_m_));
+    if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) continue;
+    cell_point_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)] =
+        static_cast<int32_t>(k);
+  }
+  // The local surface at each point: the principal axes of the points within surface_radius_m.
+  surfaces_.assign(obstacles_.size(), Surface{});
+  const double radius = params_.surface_radius_m;
+  const int rn = static_cast<int>(std::ceil(radius / resolution_m_));
+  for (size_t k = 0; k < obstacles_.size(); ++k) {
+    const Vec2& p = obstacles_[k];
+    Surface& sf = surfaces_[k];
+    sf.centre = p;
+    const int cx = static_cast<int>(std::floor((p.x - origin_.x) / resolution_m_));
+    const int cy = static_cast<int>(std::floor((p.y - origin_.y) / resolution_m_));
+    double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0, syy = 0.0;
+    int count = 0;
+    for (int y = std::max(0, cy - rn); y <= std::min(height_ - 1, cy + rn); ++y) {
+      for (int x = std::max(0, cx - rn); x <= std::min(width_ - 1, cx + rn); ++x) {
+        const int32_t j = cell_point_[static_cast<size_t>(y) * static_cast<size_t>(width_) +
+                                      static_cast<size_t>(x)];
+        if (j < 0) continue;
+        const double dx = obstacles_[static_cast<size_t>(j)].x - p.x;
+        const double dy = obstacles_[static_cast<size_t>(j)].y - p.y;
+        if (dx * dx + dy * dy > radius * radius) continue;
+        sx += dx;
+        sy += dy;
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+        ++count;
+      }
+    }
+    if (count < 3) continue;
+    const double mx = sx / count, my = sy / count;
+    const double a = sxx / count - mx * mx, b = sxy / count - mx * my, d = syy / count - my * my;
+    const double half_gap = std::sqrt(0.25 * (a - d) * (a - d) + b * b);
+    const double major = 0.5 * (a + d) + half_gap, minor = 0.5 * (a + d) - half_gap;
+    if (!(major > 0.0) || minor > params_.surface_flatness * major) continue;
+    const double axis = 0.5 * std::atan2(2.0 * b, a - d);  // direction of the major axis
+    sf.line = true;
+    sf.centre = {p.x + mx, p.y + my};
+    sf.normal = {-std::sin(axis), std::cos(axis)};
+  }
+
+  // Each point claims the cells within the field's reach that it is nearest to (in the
+  // surface distance of SurfaceDistance2).
   const double sigma = params_.field_sigma_m;
   const double reach2 = 9.0 * sigma * sigma;
-  const int reach = static_cast<int>(std::ceil(3.0 * sigma / resolution_m_)) + 1;
-  std::vector<float> d2(n, std::numeric_limits<float>::infinity());
+  const int reach = static_cast<int>(
+      std::ceil((3.0 * sigma + params_.surface_half_length_m) / resolution_m_)) + 1;
+  std::vector<double> d2(n, std::numeric_limits<double>::infinity());
   for (size_t k = 0; k < obstacles_.size(); ++k) {
     const Vec2& p = obstacles_[k];
     const int cx = static_cast<int>(std::floor((p.x - origin_.x) / resolution_m_));
     const int cy = static_cast<int>(std::floor((p.y - origin_.y) / resolution_m_));
     if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) continue;
     for (int y = std::max(0, cy - reach); y <= std::min(height_ - 1, cy + reach); ++y) {
-      const double ey = origin_.y + (y + 0.5) * resolution_m_ - p.y;
+      const double ey = origin_.y + (y + 0.5) * resolution_m_;
       for (int x = std::max(0, cx - reach); x <= std::min(width_ - 1, cx + reach); ++x) {
-        const double ex = origin_.x + (x + 0.5) * resolution_m_ - p.x;
-        const float e2 = static_cast<float>(ex * ex + ey * ey);
+        const double ex = origin_.x + (x + 0.5) * resolution_m_;
         const size_t c = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
+        const double e2 = SurfaceDistance2(k, ex, ey, observed_[c] != 0, nullptr, nullptr);
         if (e2 < d2[c]) {
           d2[c] = e2;
           nearest_[c] = static_cast<int32_t>(k);
@@ -119,10 +177,6 @@ void ScanMatcher::SetMap(const MapWindow& map) {
   }
   const double k = -0.5 / (sigma * sigma);
   for (size_t c = 0; c < n; ++c) {
-    if (!observed_[c]) {
-      nearest_[c] = -1;  // end points in never-observed cells are not matched
-      continue;
-    }
     if (d2[c] <= reach2) field_[c] = static_cast<float>(std::exp(k * d2[c]));
   }
 
@@ -169,38 +223,86 @@ void ScanMatcher::PrepareBeams(const LaserScan& scan) {
   }
 }
 
-double ScanMatcher::FieldAndGradient(double wx, double wy, double* dfdx, double* dfdy) const {
+double ScanMatcher::SurfaceDistance2(size_t k, double wx, double wy, bool observed, double* hx,
+                                     double* hy) const {
+  const Surface& sf = surfaces_[k];
+  const Vec2& p = obstacles_[k];
+  if (!sf.line) {
+    // An isolated point, a corner or the end of a thin object: the distance to the point, in
+    // observed cells only.
+    if (!observed) return std::numeric_limits<double>::infinity();
+    if (hx != nullptr) {
+      *hx = wx - p.x;
+      *hy = wy - p.y;
+    }
+    return (wx - p.x) * (wx - p.x) + (wy - p.y) * (wy - p.y);
+  }
+  // A surface: the distance along the normal to the local line fit, flat along the surface
+  // for surface_half_length_m either side of the point and Euclidean beyond. Beyond it in
+  // never-observed space (a new stretch of wall past the mapped part) nothing is matched.
+  const Vec2 t{-sf.normal.y, sf.normal.x};
+  const double dn = (wx - sf.centre.x) * sf.normal.x + (wy - sf.centre.y) * sf.normal.y;
+  const double dt = (wx - p.x) * t.x + (wy - p.y) * t.y;
+  const double excess = std::max(0.0, std::abs(dt) - params_.surface_half_length_m);
+  if (excess > 0.0 && !observed) return std::numeric_limits<double>::infinity();
+  if (hx != nullptr) {
+    const double e = dt < 0.0 ? -excess : excess;
+    *hx = dn * sf.normal.x + e * t.x;
+    *hy = dn * sf.normal.y + e * t.y;
+  }
+  return dn * dn + excess * excess;
+}
+
+double ScanMatcher::FieldAndGradient(double wx, double wy, double* dfdx, double* dfdy,
+                                     Vec2* normal) const {
   if (dfdx != nullptr) *dfdx = *dfdy = 0.0;
+  if (normal != nullptr) *normal = {0.0, 0.0};
   const int cx = static_cast<int>(std::floor((wx - origin_.x) / resolution_m_));
   const int cy = static_cast<int>(std::floor((wy - origin_.y) / resolution_m_));
   if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) return 0.0;
-  if (!observed_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)]) {
-    return 0.0;  // an end point in never-observed space says nothing about the pose
-  }
+  const bool observed =
+      observed_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)] != 0;
   const double sigma2 = params_.field_sigma_m * params_.field_sigma_m;
-  double best = 0.0, px = 0.0, py = 0.0;
+  double best = 9.0 * sigma2, hx = 0.0, hy = 0.0;
+  bool found = false;
+  int32_t best_k = -1;
+  int32_t tried[9];
+  int n_tried = 0;
   for (int y = cy - 1; y <= cy + 1; ++y) {
     if (y < 0 || y >= height_) continue;
     for (int x = cx - 1; x <= cx + 1; ++x) {
       if (x < 0 || x >= width_) continue;
       const int32_t k = nearest_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
-      if (k < 0) continue;
-      const Vec2& p = obstacles_[static_cast<size_t>(k)];
-      const double d2 = (wx - p.x) * (wx - p.x) + (wy - p.y) * (wy - p.y);
-      if (d2 > 9.0 * sigma2) continue;
-      const double m = std::exp(-0.5 * d2 / sigma2);
-      if (m > best) {
-        best = m;
-        px = p.x;
-        py = p.y;
+      if (k < 0 || std::find(tried, tried + n_tried, k) != tried + n_tried) continue;
+      tried[n_tried++] = k;
+      double gx = 0.0, gy = 0.0;
+      const double d2 = SurfaceDistance2(static_cast<size_t>(k), wx, wy, observed,
+                                         dfdx != nullptr ? &gx : nullptr, &gy);
+      if (d2 < best) {
+        best = d2;
+        hx = gx;
+        hy = gy;
+        found = true;
+        best_k = k;
       }
     }
   }
-  if (dfdx != nullptr && best > 0.0) {
-    *dfdx = -best * (wx - px) / sigma2;
-    *dfdy = -best * (wy - py) / sigma2;
+  if (!found) return 0.0;
+  const double m = std::exp(-0.5 * best / sigma2);
+  if (normal != nullptr) {
+    // The distance is along the normal alone when the end point lies beside the surface.
+    const Surface& sf = surfaces_[static_cast<size_t>(best_k)];
+    if (sf.line) {
+      const Vec2& p = obstacles_[static_cast<size_t>(best_k)];
+      const double dt = (wx - p.x) * -sf.normal.y + (wy - p.y) * sf.normal.x;
+      if (std::abs(dt) <= params_.surface_half_length_m) *normal = sf.normal;
+    }
   }
-  return best;
+  if (dfdx != nullptr) {
+    *dfdx = -m * hx / sigma2;
+    *dfdy = -m * hy / sigma2;
+  }
+  return m;
 }
 
 double ScanMatcher::FieldAt(const Vec2& p) const { return FieldAndGradient(p.x, p.y, nullptr, nullptr); }
@@ -330,12 +432,17 @@ void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
   auto prior_weight = [&](const Pose2& p) {
     return c_welsch > 0.0 ? std::exp(-prior_q(p) / c_welsch) : 1.0;
   };
+  // The data term: the mean of 1 - M(S_i), the Welsch loss of the surface distances (the
+  // field is exp(-d^2 / 2 sigma^2)), quadratic in d near the surfaces so that the scan, not
+  // the prior, sets the pose there. (Hector SLAM's sum of (1 - M)^2 is quartic in d near its
+  // minimum, so flat that the weak yaw prior alone pulled the pose 0.005-0.01 rad towards
+  // the guess, always the same way while the odometry's yaw scale is off.)
+  const double sigma2 = params_.field_sigma_m * params_.field_sigma_m;
   auto cost = [&](const Pose2& p) {
     double sum = 0.0;
     for (const Vec2& q : points_) {
       const Vec2 w = p.Transform(q);
-      const double r = 1.0 - FieldAndGradient(w.x, w.y, nullptr, nullptr);
-      sum += r * r;
+      sum += 1.0 - FieldAndGradient(w.x, w.y, nullptr, nullptr);
     }
     const double q = prior_q(p);
     return sum * inv_n + (c_welsch > 0.0 ? c_welsch * (1.0 - std::exp(-q / c_welsch)) : q);
@@ -350,8 +457,10 @@ void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
   auto descend = [&](const Pose2& start) {
     Descent d{start, cost(start), 0};
     for (int it = 0; it < params_.gn_max_iterations; ++it) {
-      // Hector SLAM Eq. 12-13: H = sum J^T J, g = sum J^T r with r = 1 - M(S_i),
-      // J = -grad M * dS/dxi, dS/dtheta = (-s x - c y, c x - s y).
+      // Iteratively reweighted least squares on the surface distances: with the weights
+      // M_i / sigma^2 held, 1 - M_i is (M_i / 2 sigma^2) d_i^2; g is the exact gradient
+      // -sum grad M * dS/dxi, H the Gauss-Newton matrix of d_i along the surface normal (both
+      // axes for a point), dS/dtheta = (-s x - c y, c x - s y).
       const Pose2& pose = d.pose;
       const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -359,15 +468,24 @@ void ScanMatcher::Refine(const Pose2& anchor, ScanMatchResult* result) const {
       for (const Vec2& q : points_) {
         const double wx = pose.x + c * q.x - s * q.y, wy = pose.y + s * q.x + c * q.y;
         double gx, gy;
-        const double m = FieldAndGradient(wx, wy, &gx, &gy);
-        const Eigen::Vector3d j(-gx, -gy,
-                                -(gx * (-s * q.x - c * q.y) + gy * (c * q.x - s * q.y)));
-        h.noalias() += j * j.transpose();
-        g.noalias() += j * (1.0 - m);
+        Vec2 normal;
+        const double m = FieldAndGradient(wx, wy, &gx, &gy, &normal);
+        if (!(m > 0.0)) continue;
+        const Eigen::Vector3d jx(1.0, 0.0, -s * q.x - c * q.y);
+        const Eigen::Vector3d jy(0.0, 1.0, c * q.x - s * q.y);
+        g.noalias() -= gx * jx + gy * jy;
+        const double weight = m / sigma2;
+        if (normal.x != 0.0 || normal.y != 0.0) {
+          const Eigen::Vector3d a = normal.x * jx + normal.y * jy;
+          h.noalias() += weight * a * a.transpose();
+        } else {
+          h.noalias() += weight * (jx * jx.transpose() + jy * jy.transpose());
+        }
       }
       h *= inv_n;
       g *= inv_n;
-      const double w = prior_weight(pose);
+      // The prior rho(q): gradient rho'(q) grad q, with rho'(q) = exp(-q / c).
+      const double w = 2.0 * prior_weight(pose);
       h(0, 0) += w * wt;
       h(1, 1) += w * wt;
       h(2, 2) += w * wr;

@@ -1,14 +1,24 @@
 // Scan-to-map matching: the pose of the robot's base at which a scan best fits a map, searched
 // around a guess (the previous corrected pose composed with the odometry increment).
 //
-// The map is the set of its occupied cells' centres, its likelihood field (Probabilistic
-// Robotics 6.4) M(e) = exp(-d^2 / (2 sigma^2)), d the distance from e to the nearest
-// centre, 0 beyond 3 sigma. End points in cells the map has never observed score 0 and pull
-// nowhere: a new stretch of wall seen at the edge of the range would otherwise be drawn to
-// the end of the part already mapped, dragging the pose back along a corridor at every scan.
-// (Centres rather than the mean of each cell's hits: the hit means move with every pose
-// error and feed it back, the quantized centres hold the map still; the former lost 0.03-0.1
-// of occupied F1 on the paper world.)
+// The map is the set of its obstacle points (MapWindow: the mean of the hits in each occupied
+// cell), its likelihood field (Probabilistic Robotics 6.4) M(e) = exp(-d^2 / (2 sigma^2)), 0
+// beyond 3 sigma, with d the distance from e to the surface the nearest point lies on: each
+// point's local line is fitted to the points within surface_radius_m (point-to-line, as in
+// Censi's PL-ICP, 2008), and d is the distance along that line's normal for end points beside
+// the point, Euclidean past surface_half_length_m along the line, and Euclidean to the point
+// itself where the neighbourhood is not a line (corners, legs). End points in cells the map
+// has never observed score only beside a mapped surface: a new stretch of wall seen at the
+// edge of the range would otherwise be drawn to the end of the part already mapped, dragging
+// the pose back along a corridor at every scan; an end point that falls between two hits of
+// a far wall, in a cell no beam reached, still scores.
+//
+// (The field was once the distance to the nearest occupied cell centre, scored only in
+// observed cells. Both made the rotation snap: the nearest-point field rises and falls along
+// every wall with the spacing of the points, and a scan turned in place against the map of
+// the scan before it scores best with its beams on the old beams, a whole beam increment
+// (1 degree) away, or with its end points on cell centres; the refinement then sat in one of
+// those ripples, 0.005-0.01 rad off, and the next scans agreed with the map so drawn.)
 //
 // Two stages:
 //  1. Correlative search (Olson 2009, "Real-time correlative scan matching", ICRA, section
@@ -24,12 +34,16 @@
 //     bound: the result equals that of the exhaustive search).
 //  2. Gauss-Newton refinement to a sub-cell pose (Kohlbrecher et al. 2011, "A flexible and
 //     scalable SLAM system with full 3D motion estimation", Hector SLAM, section IV-B,
-//     Eq. 7-13, here on the exact field rather than a bilinear one: the nearest centre is
-//     looked up among those nearest to the 3 x 3 cells around e), started at stage 1's pose,
-//     with a prior that pulls towards the guess as Cartographer's Ceres scan matcher does:
-//     minimise
-//        (1 / n) sum_i (1 - M(S_i(xi)))^2 + rho(w_t |t - t_g|^2 + w_r (theta - theta_g)^2)
-//     over xi = (t, theta), S_i the end point i at pose xi, (t_g, theta_g) the guess. Wheel
+//     Eq. 7-13, here on the exact field: the nearest point is looked up among those nearest
+//     to the 3 x 3 cells around e), started at stage 1's pose, with a prior that pulls towards
+//     the guess as Cartographer's Ceres scan matcher does: minimise
+//        (1 / n) sum_i (1 - M(S_i(xi))) + rho(w_t |t - t_g|^2 + w_r (theta - theta_g)^2)
+//     over xi = (t, theta), S_i the end point i at pose xi, (t_g, theta_g) the guess. The
+//     data term is the Welsch loss of the surface distances, quadratic in d near the
+//     surfaces, minimised by iteratively reweighted least squares (weights M_i / sigma^2).
+//     (Hector's (1 - M)^2 is quartic in d at its minimum: so flat there that the weak yaw
+//     prior alone held the pose 0.005-0.01 rad towards the guess, the same way at every turn
+//     while the odometry's yaw scale is off.) Wheel
 //     odometry is good in translation over one step and poor in yaw, so w_t is strong and w_r
 //     weak: along a bare corridor, which the scan does not constrain, the pose follows the
 //     odometry. rho(q) = c (1 - exp(-q / c)), c = w_t r^2, is the Welsch loss: quadratic
@@ -70,7 +84,8 @@ struct ScanMatcherParams {
   // +-0.3 m window at 5 cm, 13 translations a side, into 4 x 4 blocks.
   int coarse_block_cells = 4;
   // Likelihood field: sigma of the Gaussian, one cell at 5 cm, several times the LDS-01's
-  // 0.01 m range noise. Chosen: 0.04 and 0.07 m gave worse maps of the paper and hotel worlds.
+  // 0.01 m range noise. Chosen: 0.03 and 0.04 m gave no better maps of the paper world (0.964,
+  // 0.966 occupied F1 against 0.983) nor 0.04 m of the hotel (0.776 against 0.780).
   double field_sigma_m = 0.05;
   // A map cell is an obstacle above this occupancy (ROS map_server occupied_thresh).
   double occupied_thresh = 0.65;
@@ -85,14 +100,24 @@ struct ScanMatcherParams {
   bool refine = true;
   int gn_max_iterations = 20;  // it converges in 2-12 from stage 1's pose
   // w_t per m^2: Cartographer's 2D translation_weight 10, squared (its residual is
-  // weight * delta, its data term (1 / n) sum (1 - M)^2 like this one).
+  // weight * delta). Chosen: 10 gave a worse map of the paper world (0.850), 1000 no better
+  // (0.980 paper, 0.784 hotel).
   double gn_translation_weight = 100.0;
   // w_r per rad^2: weak (Cartographer uses 40^2), since the yaw is what the scan must fix.
-  // Chosen: 0.1 and 10 gave no better maps of the paper and hotel worlds.
   double gn_rotation_weight = 1.0;
   // r of the prior's Welsch loss: one cell. (Two cells already pull a pose planted 0.18 m
   // from its guess back by 1-3 cm; the maps of the paper world are as good with either.)
   double gn_prior_radius_m = 0.05;
+  // The surface model of the field: each obstacle point's local line is fitted to the points
+  // within surface_radius_m (three at least); it is a line when the smaller principal
+  // variance is at most surface_flatness times the larger. The field of a line point falls
+  // off along the normal only, for surface_half_length_m either side of the point (covering
+  // the gaps between the points of a wall), and with the Euclidean excess beyond.
+  double surface_radius_m = 0.15;
+  double surface_half_length_m = 0.075;
+  // Chosen: surface_half_length_m 0.05 m and surface_radius_m 0.25 m gave worse maps of the
+  // paper world (0.942 and 0.907 occupied F1 against 0.983).
+  double surface_flatness = 0.1;
 };
 
 // Throws InputError naming `source` and the field for windows or sigmas that are not finite
@@ -149,8 +174,15 @@ class ScanMatcher {
                        static_cast<size_t>(x)]
                : 0.0f;
   }
+  // The squared surface distance from (wx, wy) to obstacle k, and half its gradient in
+  // (hx, hy) when hx is given; infinity where k does not score (see the header comment).
+  double SurfaceDistance2(size_t k, double wx, double wy, bool observed, double* hx,
+                          double* hy) const;
   // The exact field at a map point and its gradient (per metre) when dfdx is given.
-  double FieldAndGradient(double wx, double wy, double* dfdx, double* dfdy) const;
+  // `normal`, when given, is set to the surface normal when the distance is along it alone,
+  // to (0, 0) when it is Euclidean (a point, or beyond a surface's end).
+  double FieldAndGradient(double wx, double wy, double* dfdx, double* dfdy,
+                          Vec2* normal = nullptr) const;
   double MeanField(const Pose2& pose) const;
   void Refine(const Pose2& anchor, ScanMatchResult* result) const;
 
@@ -161,8 +193,15 @@ class ScanMatcher {
   Vec2 origin_;
   std::vector<Vec2> obstacles_;
   std::vector<uint8_t> observed_;
-  std::vector<int32_t> nearest_;
-  std::vector<int32_t> cell_point_;  // per cell: the obstacle point in it, or -1  // per cell: index of the nearest obstacle point within reach, or -1
+  std::vector<int32_t> nearest_;  // per cell: the obstacle point nearest its centre within reach, or -1
+  std::vector<int32_t> cell_point_;  // per cell: the obstacle point in it, or -1
+  // Per obstacle point: the local surface it lies on.
+  struct Surface {
+    Vec2 centre;        // the mean of the points within surface_radius_m (a line), or the point
+    Vec2 normal;        // unit normal of the line
+    bool line = false;  // false: too few neighbours or not flat, matched as a point
+  };
+  std::vector<Surface> surfaces_;
   std::vector<float> field_;      // per cell: the field at its centre
   std::vector<float> coarse_;     // per cell: the block maximum of field_
   // Per match scratch: end points in the base frame, their cells per rotation, candidates.

@@ -5,11 +5,19 @@
 #include <opencv2/imgproc.hpp>
 #include <unordered_set>
 
+#include "worlds/furniture.h"
+
 namespace semloc {
 
 namespace {
 constexpr int64_t kCellOffset = 1 << 20;  // cell indices in [-2^20, 2^20): +-52 km at 5 cm
+
+// Classes whose standard shape (worlds/furniture.cc) is a solid box to the floor with its
+// front facing the room: the camera sees a face that collects most of the points.
+bool SolidBox(ObjectClass cls) {
+  return cls == ObjectClass::kWardrobe || cls == ObjectClass::kCabinet || cls == ObjectClass::kBed;
 }
+}  // namespace
 
 int64_t SemanticMapper::Key(const Vec2& p) const {
   const int64_t x = static_cast<int64_t>(std::floor(p.x / params_.cell_m)) + kCellOffset;
@@ -86,6 +94,11 @@ void SemanticMapper::Integrate(const std::vector<SemanticObservation>& observati
       c.last_frame = frame;
     }
     c.confidence_sum += o.confidence;
+    const Vec2 to_robot = robot_pose.Position() - centroid;
+    if (to_robot.Norm() > 1e-9) {
+      c.view_sum = c.view_sum + to_robot * (1.0 / to_robot.Norm());
+      ++c.views;
+    }
     for (int64_t k : cells) {
       ++c.cells[k];
       c.sum = c.sum + CellCentre(k);
@@ -129,6 +142,54 @@ LandmarkMap SemanticMapper::Build() const {
       std::swap(len, wid);
       yaw += M_PI / 2;
     }
+    if (params_.complete_footprints && c.views > 0 && SolidBox(l.cls)) {
+      // Seen from one side: the near face gathers the most hits (a vertical face stacks its
+      // pixels in a row of cells; the top and the floor bleed spread out), so the object's
+      // centre lies half its standard depth behind the most-hit row across the view.
+      const Vec2 view = c.view_sum * (1.0 / static_cast<double>(c.views));
+      const double depth = FurnitureSize(l.cls).x;  // along the heading, which faces the room
+      if (view.Norm() >= params_.completion_min_view && depth > 0.0) {
+        const Vec2 a = view * (1.0 / view.Norm());
+        std::unordered_map<int64_t, int64_t> rows;  // row across the view -> hits
+        for (const auto& [key, hits] : cells) {
+          if (hits < threshold) continue;
+          const Vec2 p = CellCentre(key);
+          rows[static_cast<int64_t>(std::floor((p.x * a.x + p.y * a.y) / params_.cell_m))] += hits;
+        }
+        int64_t face_row = 0, face_hits = -1;
+        for (const auto& [row, hits] : rows) {
+          if (hits > face_hits || (hits == face_hits && row > face_row)) {
+            face_row = row;
+            face_hits = hits;
+          }
+        }
+        const double face = (static_cast<double>(face_row) + 0.5) * params_.cell_m;
+        const double along = l.centroid.x * a.x + l.centroid.y * a.y;
+        l.centroid = l.centroid + a * (face - 0.5 * depth - along);
+      }
+    } else if (params_.complete_footprints && c.views > 0) {
+      const Vec2 standard = FurnitureSize(l.cls);
+      const double big = std::max(standard.x, standard.y), small = std::min(standard.x, standard.y);
+      if (small > 0.0) {
+        // Which standard side the rectangle's long side is: the one its length is nearer.
+        const bool long_is_big = std::abs(len - big) <= std::abs(len - small);
+        const Vec2 view = c.view_sum * (1.0 / static_cast<double>(c.views));
+        const Vec2 u{std::cos(yaw), std::sin(yaw)}, v{-std::sin(yaw), std::cos(yaw)};
+        auto complete = [&](const Vec2& axis, double* extent, double target) {
+          const double along = view.x * axis.x + view.y * axis.y;
+          const double deficit = target - *extent;
+          if (deficit <= params_.cell_m || std::abs(along) < params_.completion_min_view) return;
+          l.centroid = l.centroid - axis * ((along > 0.0 ? 0.5 : -0.5) * deficit);
+          *extent = target;
+        };
+        complete(u, &len, long_is_big ? big : small);
+        complete(v, &wid, long_is_big ? small : big);
+        if (wid > len) {
+          std::swap(len, wid);
+          yaw += M_PI / 2;
+        }
+      }
+    }
     l.yaw_rad = NormalizeAngle(std::remainder(yaw, M_PI));
     l.length_m = len;
     l.width_m = wid;
@@ -150,6 +211,17 @@ LandmarkMap SemanticMapper::Build() const {
       if ((weak.centroid - strong.centroid).Norm() < params_.duplicate_distance_m &&
           weak.observations <= params_.duplicate_ratio * strong.observations) {
         dropped[order[oj]] = true;
+      }
+      // The same object under the same label twice (seen from two sides, each view founding
+      // a candidate before the other's cells overlapped it): the weaker's centre lies within
+      // the stronger's footprint.
+      if (weak.cls == strong.cls) {
+        const Vec2 d = weak.centroid - strong.centroid;
+        const double c = std::cos(strong.yaw_rad), s = std::sin(strong.yaw_rad);
+        if (std::abs(c * d.x + s * d.y) <= 0.5 * strong.length_m &&
+            std::abs(-s * d.x + c * d.y) <= 0.5 * strong.width_m) {
+          dropped[order[oj]] = true;
+        }
       }
     }
   }

@@ -1,6 +1,8 @@
 #include "sim/semantic_map_builder.h"
 
+#include <algorithm>
 #include <chrono>
+#include <vector>
 
 #include "robot/coverage_tour.h"
 #include "sim/scenario.h"
@@ -42,23 +44,57 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   OccupancyMapper truth_mapper(mp.mapper);
   SemanticMapper semantic(p.semantic);
 
+  // Scan-matched poses exist at the scans (5 Hz) and the camera's frames (3 Hz) fall between
+  // them: a frame waits for the scan after it and takes the corrected pose interpolated to
+  // its time between the two (as a tf lookup waits for the transform at the frame's stamp).
+  // The pose at the scan before would be up to a scan period old, 0.05-0.1 rad behind a robot
+  // turning at 0.6 rad/s.
+  struct PendingFrame {
+    double stamp_s;
+    std::vector<SemanticObservation> observations;
+  };
+  std::vector<PendingFrame> pending;
+  double prev_scan_s = 0.0;
+  Pose2 prev_scan_pose = start;
+  bool have_scan = false;
+  auto interpolate = [](const Pose2& a, const Pose2& b, double f) {
+    return Pose2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y),
+                 NormalizeAngle(a.yaw_rad + f * NormalizeAngle(b.yaw_rad - a.yaw_rad))};
+  };
+
   size_t last_stop = 0;
   while (!tour->Done() && sim.TimeS() < p.max_sim_time_s) {
     if (sim.Step()) {
       ++r.scans;
       if (p.poses == MappingPoses::kScanMatched) {
         mapping.AddScan(sim.OdometryNow(), sim.LastScan());
+        const double now_s = sim.LastScan().stamp_s;
+        const Pose2 now_pose = mapping.CurrentPose();
+        for (const PendingFrame& f : pending) {
+          const double span = now_s - prev_scan_s;
+          const double frac =
+              have_scan && span > 0.0 ? std::clamp((f.stamp_s - prev_scan_s) / span, 0.0, 1.0) : 1.0;
+          semantic.Integrate(f.observations, interpolate(prev_scan_pose, now_pose, frac));
+        }
+        pending.clear();
+        prev_scan_s = now_s;
+        prev_scan_pose = now_pose;
+        have_scan = true;
       } else {
         truth_mapper.Integrate(sim.LastScan(), sim.TruePose());
       }
     }
     if (camera.Update(sim.physics(), sim.TimeS(), camera_rng)) {
       ++r.frames;
-      // The pose the mapper believes now: the corrected pose, or the truth.
-      const Pose2 pose = p.poses == MappingPoses::kScanMatched
-                             ? mapping.CurrentPose()
-                             : sim.TruePose();
-      semantic.Integrate(ExtractSemanticObservations(camera.LastFrame(), p.observation), pose);
+      std::vector<SemanticObservation> observations =
+          ExtractSemanticObservations(camera.LastFrame(), p.observation);
+      if (p.poses == MappingPoses::kGroundTruth) {
+        semantic.Integrate(observations, sim.TruePose());
+      } else if (have_scan && sim.TimeS() <= prev_scan_s + 1e-9) {
+        semantic.Integrate(observations, prev_scan_pose);  // taken with the scan
+      } else {
+        pending.push_back({sim.TimeS(), std::move(observations)});
+      }
     }
     if (progress && tour->CurrentStop() != last_stop) {
       last_stop = tour->CurrentStop();

@@ -342,6 +342,157 @@ TEST(ScanMatcher, WithoutAMapKeepsTheGuess) {
   EXPECT_NEAR((r.pose.Position() - guess.Position()).Norm(), 0.0, 1e-9);
 }
 
+// --- ScanMatcher: no bias on pure rotations and translations ---------------------------------
+
+// The room of KnownRoom in a frame of the map: with the frame (-0.075, -0.075, 0) it is
+// KnownRoom itself (its walls along cell centres), with any other one its walls lie at
+// arbitrary, sub-cell positions of the 5 cm lattice and, turned, cross the cells obliquely.
+struct PlacedRoom {
+  Pose2 frame;  // the room's frame in the map
+  std::vector<Segment> segments;
+};
+
+PlacedRoom PlaceRoom(const Pose2& frame) {
+  PlacedRoom room;
+  room.frame = frame;
+  auto add = [&](Vec2 a, Vec2 b) { room.segments.push_back({frame.Transform(a), frame.Transform(b)}); };
+  auto box = [&](double x0, double y0, double x1, double y1) {
+    add({x0, y0}, {x1, y0});
+    add({x1, y0}, {x1, y1});
+    add({x1, y1}, {x0, y1});
+    add({x0, y1}, {x0, y0});
+  };
+  box(0.6, 0.6, 6.1, 4.1);  // the room, 5.5 x 3.5 m
+  box(2.1, 1.6, 2.6, 2.1);  // pillar
+  box(1.1, 3.1, 1.6, 3.4);  // cabinet
+  add({4.1, 0.6}, {4.1, 2.1});  // partial wall
+  add({4.1, 2.1}, {5.1, 2.1});
+  return room;
+}
+
+// A pose inside a PlacedRoom, clear of the pillar, cabinet and partial wall, facing anywhere.
+Pose2 RoomPose(const PlacedRoom& room, Rng& rng) {
+  static const Pose2 spots[] = {{1.4, 1.4, 0.0}, {3.2, 3.0, 0.0}, {5.2, 3.2, 0.0},
+                                {3.3, 1.2, 0.0}, {1.5, 2.4, 0.0}, {4.8, 2.9, 0.0}};
+  Pose2 p = spots[static_cast<size_t>(rng.Uniform(0.0, 6.0)) % 6];
+  p.x += rng.Uniform(-0.1, 0.1);
+  p.y += rng.Uniform(-0.1, 0.1);
+  p.yaw_rad = rng.Uniform(-M_PI, M_PI);
+  return room.frame.Compose(p);
+}
+
+struct OffsetErrors {
+  std::vector<double> yaw, x, y;
+  void Add(const Pose2& found, const Pose2& truth) {
+    yaw.push_back(NormalizeAngle(found.yaw_rad - truth.yaw_rad));
+    x.push_back(found.x - truth.x);
+    y.push_back(found.y - truth.y);
+  }
+  static double Mean(const std::vector<double>& v) {
+    double s = 0.0;
+    for (double e : v) s += e;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  }
+  static double MaxAbs(const std::vector<double>& v) {
+    double m = 0.0;
+    for (double e : v) m = std::max(m, std::abs(e));
+    return m;
+  }
+  void Print(const char* what) const {
+    std::printf("%s: %zu cases, yaw mean %+.5f max %.5f rad, x mean %+.4f max %.4f m, y mean "
+                "%+.4f max %.4f m\n",
+                what, yaw.size(), Mean(yaw), MaxAbs(yaw), Mean(x), MaxAbs(x), Mean(y), MaxAbs(y));
+  }
+  // Every case within the tolerances, and no sign bias: the mean error within a fifth of them.
+  void Expect(double yaw_tol, double xy_tol) const {
+    EXPECT_LT(MaxAbs(yaw), yaw_tol);
+    EXPECT_LT(MaxAbs(x), xy_tol);
+    EXPECT_LT(MaxAbs(y), xy_tol);
+    EXPECT_LT(std::abs(Mean(yaw)), 0.2 * yaw_tol);
+    EXPECT_LT(std::abs(Mean(x)), 0.2 * xy_tol);
+    EXPECT_LT(std::abs(Mean(y)), 0.2 * xy_tol);
+  }
+};
+
+enum class MatchMap {
+  kAnalytic,  // KnownRoomGrid of KnownRoom: the exact map
+  kOneScan,   // the map of one scan of a PlacedRoom in a random frame
+};
+
+// The robot turning in place (the start of a coverage tour) or driving: the map is taken
+// with the robot at `before`, the scan at `truth`, a pure rotation (0.05-0.25 rad, both
+// ways) or a pure translation (0.05-0.25 m, any direction) of it, and the guess is `before`:
+// the matcher has to find the whole offset. Seeded cases 1..60.
+OffsetErrors MatchOffsets(MatchMap map_kind, bool rotation, const ScanMatcherParams& params = {}) {
+  OffsetErrors errors;
+  for (uint64_t seed = 1; seed <= 60; ++seed) {
+    Rng rng(seed, 7);
+    const PlacedRoom room =
+        map_kind == MatchMap::kAnalytic
+            ? PlaceRoom({-0.075, -0.075, 0.0})
+            : PlaceRoom({rng.Uniform(0.0, 0.05), rng.Uniform(0.0, 0.05), rng.Uniform(-0.2, 0.2)});
+    const Pose2 before = RoomPose(room, rng);
+    Pose2 truth = before;
+    if (rotation) {
+      const double sign = seed % 2 == 0 ? 1.0 : -1.0;
+      truth.yaw_rad = NormalizeAngle(before.yaw_rad + sign * rng.Uniform(0.05, 0.25));
+    } else {
+      const double d = rng.Uniform(0.05, 0.25), a = rng.Uniform(-M_PI, M_PI);
+      truth.x += d * std::cos(a);
+      truth.y += d * std::sin(a);
+    }
+    ScanMatcher matcher(params);
+    if (map_kind == MatchMap::kAnalytic) {
+      matcher.SetMap(KnownRoomGrid(room.segments));
+    } else {
+      OccupancyMapper mapper;
+      mapper.Integrate(CastScan(room.segments, before, rng), before);
+      MapWindow window;
+      Aabb box;
+      box.Extend(Vec2{before.x - 5.0, before.y - 5.0});
+      box.Extend(Vec2{before.x + 5.0, before.y + 5.0});
+      mapper.ExtractWindow(box, matcher.params().occupied_thresh, &window);
+      matcher.SetMap(window);
+    }
+    const ScanMatchResult r = matcher.Match(CastScan(room.segments, truth, rng), before);
+    errors.Add(r.pose, truth);
+  }
+  return errors;
+}
+
+TEST(ScanMatcherBias, PureRotationOnAnAnalyticMap) {
+  const OffsetErrors e = MatchOffsets(MatchMap::kAnalytic, true);
+  e.Print("rotation, analytic map");
+  e.Expect(0.005, 0.02);
+}
+
+TEST(ScanMatcherBias, PureRotationOnAOneScanMap) {
+  const OffsetErrors e = MatchOffsets(MatchMap::kOneScan, true);
+  e.Print("rotation, one-scan map");
+  e.Expect(0.005, 0.02);
+}
+
+// The translation prior holds the pose within about gn_prior_radius_m of the guess on
+// purpose (the odometry is good in translation over one step): a guess 5-10 cm off, as here,
+// is pulled 1-3 cm back towards. Off, the scan alone has to find the translation.
+ScanMatcherParams NoTranslationPrior() {
+  ScanMatcherParams p;
+  p.gn_translation_weight = 0.0;
+  return p;
+}
+
+TEST(ScanMatcherBias, PureTranslationOnAnAnalyticMap) {
+  const OffsetErrors e = MatchOffsets(MatchMap::kAnalytic, false, NoTranslationPrior());
+  e.Print("translation, analytic map");
+  e.Expect(0.005, 0.02);
+}
+
+TEST(ScanMatcherBias, PureTranslationOnAOneScanMap) {
+  const OffsetErrors e = MatchOffsets(MatchMap::kOneScan, false, NoTranslationPrior());
+  e.Print("translation, one-scan map");
+  e.Expect(0.005, 0.02);
+}
+
 // --- A simulated coverage tour of the paper world -------------------------------------------
 
 struct SimRun {

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "localization/landmark_map.h"
 #include "localization/landmark_metrics.h"
 #include "localization/semantic_mapper.h"
 #include "localization/semantic_observation.h"
+#include "sim/semantic_map_builder.h"
 #include "tests/test_util.h"
 #include "worlds/furniture.h"
+#include "worlds/generator.h"
 #include "worlds/input_error.h"
 #include "worlds/random.h"
 
@@ -180,6 +184,54 @@ TEST(LandmarkMetrics, MatchesByClassAndDistance) {
   EXPECT_NEAR(r.precision, 2.0 / 3.0, 1e-12);
   EXPECT_EQ(r.count, 3);
   EXPECT_EQ(r.dynamic_in_map, 0);
+}
+
+// People walking the corridor while the coverage tour crosses it (`semloc map build` of a
+// paper world with three people, ground-truth poses): no landmark of theirs enters the
+// semantic map, none lies on their paths (unless it is a static object there), and the grid
+// stays accurate. (Ground truth: with scan-matched poses a person walking into the robot
+// shoves it by up to 0.6 m between two scans, which the wheel odometry never sees and the
+// matcher's 0.3 m window does not reach; that is the poses, not the people in the map.)
+TEST(SemanticMapBuild, PeopleWalkingThroughTheTourStayOutOfTheMap) {
+  GeneratorParams gp;
+  gp.template_name = "paper";
+  gp.seed = 1;
+  gp.people = 3;
+  const World world = GenerateWorld(gp);
+  std::vector<const WorldObject*> people;
+  for (const WorldObject& o : world.objects) {
+    if (o.dynamic) people.push_back(&o);
+  }
+  ASSERT_EQ(people.size(), 3u);
+  SemanticMapBuildParams p;
+  p.seed = 1;
+  p.poses = MappingPoses::kGroundTruth;
+  const SemanticMapBuildResult r = BuildSemanticMap(world, p);
+  ASSERT_GT(r.frames, 100);
+  EXPECT_EQ(r.landmark_metrics.dynamic_in_map, 0);
+  EXPECT_GE(r.landmark_metrics.recall, 0.8);
+  EXPECT_GE(r.grid_metrics.occupied_f1, 0.9);
+  // The distance from q to the segment a-b.
+  auto to_segment = [](const Vec2& q, const Vec2& a, const Vec2& b) {
+    const Vec2 d = b - a;
+    const double t = std::clamp(((q - a).x * d.x + (q - a).y * d.y) / (d.x * d.x + d.y * d.y), 0.0, 1.0);
+    return (q - (a + d * t)).Norm();
+  };
+  for (const Landmark& l : r.landmarks.All()) {
+    EXPECT_FALSE(ObjectClassIsDynamic(l.cls)) << ObjectClassName(l.cls);
+    bool static_object_there = false;
+    for (const WorldObject& o : world.objects) {
+      if (o.dynamic) continue;
+      const Polygon fp = ObjectFootprint(o);
+      static_object_there = static_object_there || ((fp[0] + fp[2]) * 0.5 - l.centroid).Norm() < 0.5;
+    }
+    if (static_object_there) continue;
+    for (const WorldObject* person : people) {
+      ASSERT_EQ(person->waypoints.size(), 2u);
+      EXPECT_GT(to_segment(l.centroid, person->waypoints[0], person->waypoints[1]), 0.5)
+          << ObjectClassName(l.cls) << " at " << l.centroid.x << " " << l.centroid.y;
+    }
+  }
 }
 
 }  // namespace
