@@ -90,6 +90,21 @@ TEST(AmclParams, LoadsAFile) {
   EXPECT_THROW(LoadAmclParams(dir.File("missing.yaml")), InputError);
 }
 
+// The parameter set shipped for the paper's robot (ROBOTIS's ROS 1 amcl.launch for the
+// TurtleBot3) loads and differs from nav2's defaults where that launch file does.
+TEST(AmclParams, ShippedTurtlebot3Ros1SetLoads) {
+  const AmclParams p = LoadAmclParams(std::string(SEMLOC_SOURCE_DIR) +
+                                      "/params/turtlebot3_ros1_amcl.yaml");
+  EXPECT_EQ(p.laser_max_beams, 180);
+  EXPECT_DOUBLE_EQ(p.laser_max_range, 3.5);
+  EXPECT_DOUBLE_EQ(p.kld_err, 0.02);
+  EXPECT_DOUBLE_EQ(p.update_min_d, 0.20);
+  EXPECT_DOUBLE_EQ(p.odom_alpha1, 0.1);
+  EXPECT_DOUBLE_EQ(p.odom_alpha4, 0.1);
+  EXPECT_DOUBLE_EQ(p.laser_z_hit, 0.5);
+  EXPECT_EQ(p.laser_model_type, LaserModelType::kLikelihoodField);
+}
+
 TEST(AmclParams, ErrorsNameFileLineAndField) {
   EXPECT_EQ(ErrorOf("kld_err: 0.05\nmax_particle: 10\n"),
             "amcl.yaml:2: max_particle: unknown field 'max_particle'");
