@@ -70,11 +70,16 @@ void BuildFromWorld(const MapBuildOptions& o) {
     j["scans"] = r.scans;
     j["camera_frames"] = r.frames;
     j["tour_stops"] = r.rooms_toured;
+    j["tour_complete"] = r.tour_complete;
     j["egl_platform"] = r.egl_platform;
     j["world"] = o.world;
     j["seed"] = o.seed;
     WriteJsonFile(j, (staging / "report.json").string());
     Publish(staging, o.out);
+    if (!r.tour_complete) {
+      std::cerr << "warning: the coverage tour did not finish within " << p.max_sim_time_s
+                << " s of simulated time; rooms it did not reach are missing from the map\n";
+    }
     std::cerr << "wrote " << o.out << ": occupied F1 " << r.grid_metrics.occupied_f1 << ", "
               << l.count << " landmarks (recall " << l.recall << ", precision " << l.precision
               << ", median centroid error " << l.median_centroid_error_m << " m) in "

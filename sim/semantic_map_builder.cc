@@ -112,6 +112,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   r.landmark_metrics = EvaluateLandmarks(r.landmarks, world);
   r.sim_time_s = sim.TimeS();
   r.rooms_toured = static_cast<int>(tour->Stops().size());
+  r.tour_complete = tour->Done();
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

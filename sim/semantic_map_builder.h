@@ -48,6 +48,7 @@ struct SemanticMapBuildResult {
   int64_t scans = 0;
   int64_t frames = 0;
   int rooms_toured = 0;
+  bool tour_complete = true;  // false: max_sim_time_s ended the tour first
   std::string egl_platform;
 };
 
