@@ -41,16 +41,7 @@ BenchScene& Scene() {
     gp.seed = 1;
     b.world = GenerateWorld(gp);
     b.grid = RasterizeWorld(b.world);
-    for (const WorldObject& o : b.world.objects) {
-      Landmark l;
-      l.id = -1;
-      l.cls = o.cls;
-      l.centroid = o.pose.Position();
-      l.yaw_rad = o.pose.yaw_rad;
-      l.length_m = 0.8;
-      l.width_m = 0.6;
-      b.landmarks.Add(l);
-    }
+    b.landmarks = LandmarksFromWorld(b.world);
     std::vector<Vec2> free;
     for (int cy = 0; cy < b.grid.height; ++cy) {
       for (int cx = 0; cx < b.grid.width; ++cx) {

@@ -109,4 +109,23 @@ LandmarkMap LoadLandmarkMap(const std::string& path) {
   return ParseLandmarkMap(ss.str(), path);
 }
 
+LandmarkMap LandmarksFromWorld(const World& world) {
+  LandmarkMap m;
+  for (const WorldObject& o : world.objects) {
+    if (o.dynamic || ObjectClassIsDynamic(o.cls)) continue;
+    const Polygon f = ObjectFootprint(o);
+    Landmark l;
+    l.id = -1;
+    l.cls = o.cls;
+    for (const Vec2& v : f) l.centroid = l.centroid + v * (1.0 / static_cast<double>(f.size()));
+    l.yaw_rad = o.pose.yaw_rad;
+    l.length_m = (f[1] - f[0]).Norm();
+    l.width_m = (f[2] - f[1]).Norm();
+    l.observations = 1;
+    l.confidence = 1.0;
+    m.Add(l);
+  }
+  return m;
+}
+
 }  // namespace semloc

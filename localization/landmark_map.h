@@ -10,6 +10,7 @@
 
 #include "worlds/geometry.h"
 #include "worlds/object_class.h"
+#include "worlds/world.h"
 
 namespace semloc {
 
@@ -46,5 +47,11 @@ void SaveLandmarkMap(const LandmarkMap& map, const std::string& path);
 // Throws InputError naming the file, line and field.
 LandmarkMap LoadLandmarkMap(const std::string& path);
 LandmarkMap ParseLandmarkMap(const std::string& yaml_text, const std::string& name);
+
+// The world's static objects as landmarks with their true footprints (the footprint polygon's
+// centroid and side lengths, the object's heading; observations 1, confidence 1): the layer a
+// perfect semantic mapper would build, for localizing on ground truth, tests and benchmarks.
+// Dynamic objects (people) are left out.
+LandmarkMap LandmarksFromWorld(const World& world);
 
 }  // namespace semloc

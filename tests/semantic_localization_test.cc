@@ -313,13 +313,7 @@ struct PaperWorldFixture {
     gp.seed = 1;
     world = GenerateWorld(gp);
     map = MakeAmclMap(RasterizeWorld(world), 2.0);
-    for (const WorldObject& o : world.objects) {
-      if (o.dynamic || ObjectClassIsDynamic(o.cls)) continue;
-      const Polygon f = ObjectFootprint(o);
-      Vec2 c;
-      for (const Vec2& v : f) c = c + v * (1.0 / static_cast<double>(f.size()));
-      landmarks->Add(MakeLandmark(o.cls, c, (f[1] - f[0]).Norm(), (f[2] - f[1]).Norm()));
-    }
+    *landmarks = LandmarksFromWorld(world);
   }
 };
 

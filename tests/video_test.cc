@@ -282,18 +282,7 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
   sp.lidar = LidarParamsFor(sp.robot);
   TrialParams tp;
   tp.max_iterations = 6;
-  LandmarkMap landmarks;
-  for (const WorldObject& o : world.objects) {
-    if (o.dynamic) continue;
-    Landmark l;
-    l.id = -1;
-    l.cls = o.cls;
-    l.centroid = o.pose.Position();
-    l.yaw_rad = o.pose.yaw_rad;
-    l.length_m = 0.8;
-    l.width_m = 0.6;
-    landmarks.Add(l);
-  }
+  const LandmarkMap landmarks = LandmarksFromWorld(world);
   TempDir dir("video");
   TrialVideoOptions opt;
   opt.video_path = dir.File("trial/amcl.mp4");
