@@ -123,8 +123,7 @@ void BuildFromLog(const MapBuildOptions& o) {
     j["poses"] = matched ? "scan-matched" : "ground-truth";
     j["log"] = o.log;
     j["scans"] = log.scans.size();
-    j["wall_time_s"] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    j["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     WriteJsonFile(j, (staging / "report.json").string());
     Publish(staging, o.out);
   } catch (...) {
@@ -148,7 +147,8 @@ void AddMapCommands(CLI::App& app) {
   build->add_option("--seed", o.seed, "Seed")->capture_default_str();
   build->add_option("--poses", o.poses,
                     "scan-matched (default for worlds) or ground-truth (default for logs)");
-  build->add_option("--camera-hz", o.camera_hz, "Camera frames used per second")->capture_default_str();
+  build->add_option("--camera-hz", o.camera_hz, "Camera frames used per second")
+      ->capture_default_str();
   build->add_option("--camera", o.camera, "Camera preset: d435_320x240 or d435_640x480")
       ->capture_default_str();
   build->add_option("--resolution", o.resolution_m, "Grid cell size, m")->capture_default_str();

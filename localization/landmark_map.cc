@@ -45,8 +45,8 @@ std::string LandmarkMapToYaml(const LandmarkMap& m) {
       o << "    - {id: " << l.id << ", centroid: [" << FormatNumber(l.centroid.x) << ", "
         << FormatNumber(l.centroid.y) << "], yaw_rad: " << FormatNumber(l.yaw_rad)
         << ", extent_m: [" << FormatNumber(l.length_m) << ", " << FormatNumber(l.width_m)
-        << "], observations: " << l.observations
-        << ", confidence: " << FormatNumber(l.confidence) << "}\n";
+        << "], observations: " << l.observations << ", confidence: " << FormatNumber(l.confidence)
+        << "}\n";
     }
   }
   if (!any) o << " {}\n";
@@ -65,7 +65,8 @@ LandmarkMap ParseLandmarkMap(const std::string& text, const std::string& name) {
     version.Fail("unsupported semantic schema version " + std::to_string(version.AsInt()) +
                  " (this semloc reads 1)");
   }
-  if (root.GetString("frame", "map") != "map") root["frame"].Fail("landmarks must be in the map frame");
+  if (root.GetString("frame", "map") != "map")
+    root["frame"].Fail("landmarks must be in the map frame");
   LandmarkMap m;
   std::set<int> ids;
   const YamlField containers = root["containers"];

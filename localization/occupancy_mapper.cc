@@ -80,7 +80,8 @@ void OccupancyMapper::ExtractWindow(const Aabb& bounds, double occupied_thresh,
   window->origin = CellCorner(lo);
   window->width = hi.x - lo.x + 1;
   window->height = hi.y - lo.y + 1;
-  window->observed.assign(static_cast<size_t>(window->width) * static_cast<size_t>(window->height), 0);
+  window->observed.assign(static_cast<size_t>(window->width) * static_cast<size_t>(window->height),
+                          0);
   const float l_occupied = static_cast<float>(LogOdds(occupied_thresh));
   for (int gy = std::max(lo.y, y0_); gy <= std::min(hi.y, y0_ + height_ - 1); ++gy) {
     for (int gx = std::max(lo.x, x0_); gx <= std::min(hi.x, x0_ + width_ - 1); ++gx) {
@@ -124,7 +125,8 @@ void OccupancyMapper::EnsureCovers(CellIndex lo, CellIndex hi) {
   const int nw = nx1 - nx0 + 1, nh = ny1 - ny0 + 1;
   std::vector<float> log_odds(static_cast<size_t>(nw) * static_cast<size_t>(nh), 0.0f);
   std::vector<uint32_t> last_scan(log_odds.size(), 0);
-  std::vector<float> sx(log_odds.size(), 0.0f), sy(log_odds.size(), 0.0f), sn(log_odds.size(), 0.0f);
+  std::vector<float> sx(log_odds.size(), 0.0f), sy(log_odds.size(), 0.0f),
+      sn(log_odds.size(), 0.0f);
   for (int y = 0; y < height_; ++y) {
     const ptrdiff_t from = static_cast<ptrdiff_t>(y) * width_;
     const ptrdiff_t to = static_cast<ptrdiff_t>(y0_ + y - ny0) * nw + (x0_ - nx0);
@@ -179,9 +181,8 @@ void OccupancyMapper::Integrate(const LaserScan& scan, const Pose2& base_pose) {
   ++scans_;
   const Pose2 laser = base_pose.Compose(scan.sensor_pose);
   const CellIndex start = LatticeCell(laser.Position());
-  const double cut_m = params_.max_range_m > 0.0
-                           ? std::min(params_.max_range_m, scan.range_max_m)
-                           : scan.range_max_m;
+  const double cut_m = params_.max_range_m > 0.0 ? std::min(params_.max_range_m, scan.range_max_m)
+                                                 : scan.range_max_m;
   const double clear_m = std::min(params_.no_return_clear_m, scan.range_max_m);
 
   rays_.clear();
@@ -258,9 +259,9 @@ OccupancyGrid OccupancyMapper::ToOccupancyGrid(int padding_cells) const {
   const CellIndex lo{observed_lo_.x - padding_cells, observed_lo_.y - padding_cells};
   const CellIndex hi{observed_hi_.x + padding_cells, observed_hi_.y + padding_cells};
   const double res = params_.resolution_m;
-  OccupancyGrid grid(hi.x - lo.x + 1, hi.y - lo.y + 1, res,
-                     {params_.lattice_origin.x + lo.x * res, params_.lattice_origin.y + lo.y * res,
-                      0.0});
+  OccupancyGrid grid(
+      hi.x - lo.x + 1, hi.y - lo.y + 1, res,
+      {params_.lattice_origin.x + lo.x * res, params_.lattice_origin.y + lo.y * res, 0.0});
   for (int y = 0; y < grid.height; ++y) {
     for (int x = 0; x < grid.width; ++x) grid.At(x, y) = CellPercent(lo.x + x, lo.y + y);
   }
@@ -271,9 +272,9 @@ OccupancyGrid OccupancyMapper::ToOccupancyGrid(const Aabb& bounds) const {
   const double res = params_.resolution_m;
   if (!bounds.Valid()) return OccupancyGrid(0, 0, res, {}, kCellUnknown);
   const CellIndex lo = LatticeCell(bounds.min), hi = LatticeCell(bounds.max);
-  OccupancyGrid grid(hi.x - lo.x + 1, hi.y - lo.y + 1, res,
-                     {params_.lattice_origin.x + lo.x * res, params_.lattice_origin.y + lo.y * res,
-                      0.0});
+  OccupancyGrid grid(
+      hi.x - lo.x + 1, hi.y - lo.y + 1, res,
+      {params_.lattice_origin.x + lo.x * res, params_.lattice_origin.y + lo.y * res, 0.0});
   for (int y = 0; y < grid.height; ++y) {
     for (int x = 0; x < grid.width; ++x) grid.At(x, y) = CellPercent(lo.x + x, lo.y + y);
   }

@@ -154,8 +154,9 @@ void ScanMatcher::SetMap(const MapWindow& map) {
   // surface distance of SurfaceDistance2).
   const double sigma = params_.field_sigma_m;
   const double reach2 = 9.0 * sigma * sigma;
-  const int reach = static_cast<int>(
-      std::ceil((3.0 * sigma + params_.surface_half_length_m) / resolution_m_)) + 1;
+  const int reach =
+      static_cast<int>(std::ceil((3.0 * sigma + params_.surface_half_length_m) / resolution_m_)) +
+      1;
   std::vector<double> d2(n, std::numeric_limits<double>::infinity());
   for (size_t k = 0; k < obstacles_.size(); ++k) {
     const Vec2& p = obstacles_[k];
@@ -166,7 +167,8 @@ void ScanMatcher::SetMap(const MapWindow& map) {
       const double ey = origin_.y + (y + 0.5) * resolution_m_;
       for (int x = std::max(0, cx - reach); x <= std::min(width_ - 1, cx + reach); ++x) {
         const double ex = origin_.x + (x + 0.5) * resolution_m_;
-        const size_t c = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
+        const size_t c =
+            static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
         const double e2 = SurfaceDistance2(k, ex, ey, observed_[c] != 0, nullptr, nullptr);
         if (e2 < d2[c]) {
           d2[c] = e2;
@@ -187,7 +189,8 @@ void ScanMatcher::SetMap(const MapWindow& map) {
     const size_t r = static_cast<size_t>(y) * static_cast<size_t>(width_);
     for (int x = 0; x < width_; ++x) {
       float m = 0.0f;
-      for (int j = x; j < std::min(width_, x + b); ++j) m = std::max(m, field_[r + static_cast<size_t>(j)]);
+      for (int j = x; j < std::min(width_, x + b); ++j)
+        m = std::max(m, field_[r + static_cast<size_t>(j)]);
       rows[r + static_cast<size_t>(x)] = m;
     }
   }
@@ -195,8 +198,8 @@ void ScanMatcher::SetMap(const MapWindow& map) {
     for (int x = 0; x < width_; ++x) {
       float m = 0.0f;
       for (int j = y; j < std::min(height_, y + b); ++j) {
-        m = std::max(m, rows[static_cast<size_t>(j) * static_cast<size_t>(width_) +
-                             static_cast<size_t>(x)]);
+        m = std::max(
+            m, rows[static_cast<size_t>(j) * static_cast<size_t>(width_) + static_cast<size_t>(x)]);
       }
       coarse_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] = m;
     }
@@ -261,7 +264,8 @@ double ScanMatcher::FieldAndGradient(double wx, double wy, double* dfdx, double*
   const int cy = static_cast<int>(std::floor((wy - origin_.y) / resolution_m_));
   if (cx < 0 || cy < 0 || cx >= width_ || cy >= height_) return 0.0;
   const bool observed =
-      observed_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)] != 0;
+      observed_[static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx)] !=
+      0;
   const double sigma2 = params_.field_sigma_m * params_.field_sigma_m;
   double best = 9.0 * sigma2, hx = 0.0, hy = 0.0;
   bool found = false;
@@ -272,7 +276,8 @@ double ScanMatcher::FieldAndGradient(double wx, double wy, double* dfdx, double*
     if (y < 0 || y >= height_) continue;
     for (int x = cx - 1; x <= cx + 1; ++x) {
       if (x < 0 || x >= width_) continue;
-      const int32_t k = nearest_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+      const int32_t k =
+          nearest_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
       if (k < 0 || std::find(tried, tried + n_tried, k) != tried + n_tried) continue;
       tried[n_tried++] = k;
       double gx = 0.0, gy = 0.0;
@@ -305,7 +310,9 @@ double ScanMatcher::FieldAndGradient(double wx, double wy, double* dfdx, double*
   return m;
 }
 
-double ScanMatcher::FieldAt(const Vec2& p) const { return FieldAndGradient(p.x, p.y, nullptr, nullptr); }
+double ScanMatcher::FieldAt(const Vec2& p) const {
+  return FieldAndGradient(p.x, p.y, nullptr, nullptr);
+}
 
 double ScanMatcher::MeanField(const Pose2& pose) const {
   if (points_.empty()) return 0.0;
@@ -538,8 +545,11 @@ void CheckScanMatchedMappingParams(const ScanMatchedMappingParams& p, const std:
 
 ScanMatchedMapping::ScanMatchedMapping(const ScanMatchedMappingParams& params,
                                        const Pose2& odom_origin)
-    : params_(params), mapper_(params.mapper), matcher_(params.matcher),
-      odom_origin_(odom_origin), last_pose_(odom_origin) {}
+    : params_(params),
+      mapper_(params.mapper),
+      matcher_(params.matcher),
+      odom_origin_(odom_origin),
+      last_pose_(odom_origin) {}
 
 Pose2 ScanMatchedMapping::CurrentPose() const {
   if (!started_) return odom_origin_.Compose(latest_odom_);

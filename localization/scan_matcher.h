@@ -126,12 +126,12 @@ struct ScanMatcherParams {
 void CheckScanMatcherParams(const ScanMatcherParams& params, const std::string& source);
 
 struct ScanMatchResult {
-  Pose2 pose;                 // the matched base pose
-  double score = 0.0;         // mean field at the end points from `pose` (0..1)
-  Pose2 correlative_pose;     // stage 1's result (whole cells and angular steps)
+  Pose2 pose;                      // the matched base pose
+  double score = 0.0;              // mean field at the end points from `pose` (0..1)
+  Pose2 correlative_pose;          // stage 1's result (whole cells and angular steps)
   double correlative_score = 0.0;  // its score, prior included
   int gn_iterations = 0;
-  int beams = 0;              // beams used; 0: nothing to match, pose = guess
+  int beams = 0;  // beams used; 0: nothing to match, pose = guess
 };
 
 class ScanMatcher {
@@ -162,7 +162,7 @@ class ScanMatcher {
  private:
   struct Candidate {
     float score;
-    int angle;  // index into the angles of this match
+    int angle;   // index into the angles of this match
     int dx, dy;  // cell offsets (coarse: the block's lower corner)
   };
 
@@ -193,7 +193,8 @@ class ScanMatcher {
   Vec2 origin_;
   std::vector<Vec2> obstacles_;
   std::vector<uint8_t> observed_;
-  std::vector<int32_t> nearest_;  // per cell: the obstacle point nearest its centre within reach, or -1
+  std::vector<int32_t>
+      nearest_;  // per cell: the obstacle point nearest its centre within reach, or -1
   std::vector<int32_t> cell_point_;  // per cell: the obstacle point in it, or -1
   // Per obstacle point: the local surface it lies on.
   struct Surface {
@@ -202,8 +203,8 @@ class ScanMatcher {
     bool line = false;  // false: too few neighbours or not flat, matched as a point
   };
   std::vector<Surface> surfaces_;
-  std::vector<float> field_;      // per cell: the field at its centre
-  std::vector<float> coarse_;     // per cell: the block maximum of field_
+  std::vector<float> field_;   // per cell: the field at its centre
+  std::vector<float> coarse_;  // per cell: the block maximum of field_
   // Per match scratch: end points in the base frame, their cells per rotation, candidates.
   std::vector<Vec2> points_;
   double farthest_m_ = 0.0;
@@ -234,9 +235,9 @@ void CheckScanMatchedMappingParams(const ScanMatchedMappingParams& params,
 // One integrated scan.
 struct MappedScan {
   double stamp_s = 0.0;
-  Pose2 pose;       // corrected base pose (map frame)
-  Pose2 odom_pose;  // the odometry reading it was paired with (odom frame)
-  double score = 0.0;   // match score (0 for the first scan and without matching)
+  Pose2 pose;            // corrected base pose (map frame)
+  Pose2 odom_pose;       // the odometry reading it was paired with (odom frame)
+  double score = 0.0;    // match score (0 for the first scan and without matching)
   bool matched = false;  // the matcher's pose was taken
 };
 
@@ -267,9 +268,9 @@ class ScanMatchedMapping {
   ScanMatcher matcher_;
   Pose2 odom_origin_;
   bool started_ = false;
-  Pose2 last_pose_;        // corrected pose of the last integrated scan
-  Pose2 last_odom_;        // its odometry pose
-  Pose2 latest_odom_;      // the latest odometry pose seen
+  Pose2 last_pose_;    // corrected pose of the last integrated scan
+  Pose2 last_odom_;    // its odometry pose
+  Pose2 latest_odom_;  // the latest odometry pose seen
   std::vector<MappedScan> trajectory_;
   MapWindow window_;  // scratch: the map around the guess
   double match_s_ = 0.0, integrate_s_ = 0.0;

@@ -72,8 +72,9 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
         const Pose2 now_pose = mapping.CurrentPose();
         for (const PendingFrame& f : pending) {
           const double span = now_s - prev_scan_s;
-          const double frac =
-              have_scan && span > 0.0 ? std::clamp((f.stamp_s - prev_scan_s) / span, 0.0, 1.0) : 1.0;
+          const double frac = have_scan && span > 0.0
+                                  ? std::clamp((f.stamp_s - prev_scan_s) / span, 0.0, 1.0)
+                                  : 1.0;
           semantic.Integrate(f.observations, interpolate(prev_scan_pose, now_pose, frac));
         }
         pending.clear();

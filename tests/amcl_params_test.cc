@@ -93,8 +93,8 @@ TEST(AmclParams, LoadsAFile) {
 // The parameter set shipped for the paper's robot (ROBOTIS's ROS 1 amcl.launch for the
 // TurtleBot3) loads and differs from nav2's defaults where that launch file does.
 TEST(AmclParams, ShippedTurtlebot3Ros1SetLoads) {
-  const AmclParams p = LoadAmclParams(std::string(SEMLOC_SOURCE_DIR) +
-                                      "/params/turtlebot3_ros1_amcl.yaml");
+  const AmclParams p =
+      LoadAmclParams(std::string(SEMLOC_SOURCE_DIR) + "/params/turtlebot3_ros1_amcl.yaml");
   EXPECT_EQ(p.laser_max_beams, 180);
   EXPECT_DOUBLE_EQ(p.laser_max_range, 3.5);
   EXPECT_DOUBLE_EQ(p.kld_err, 0.02);

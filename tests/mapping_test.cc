@@ -15,11 +15,11 @@
 #include "robot/carmen_log.h"
 #include "robot/coverage_tour.h"
 #include "sim/simulation.h"
+#include "tests/test_util.h"
 #include "worlds/generator.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
 #include "worlds/rasterize.h"
-#include "tests/test_util.h"
 
 namespace semloc {
 namespace {
@@ -257,9 +257,9 @@ std::vector<Segment> KnownRoom() {
     s.push_back({{c(x1), c(y1)}, {c(x0), c(y1)}});
     s.push_back({{c(x0), c(y1)}, {c(x0), c(y0)}});
   };
-  box(10, 10, 120, 80);  // the room, 5.5 x 3.5 m
-  box(40, 30, 50, 40);   // pillar
-  box(20, 60, 30, 66);   // cabinet
+  box(10, 10, 120, 80);                           // the room, 5.5 x 3.5 m
+  box(40, 30, 50, 40);                            // pillar
+  box(20, 60, 30, 66);                            // cabinet
   s.push_back({{c(80), c(10)}, {c(80), c(40)}});  // partial wall
   s.push_back({{c(80), c(40)}, {c(100), c(40)}});
   return s;
@@ -355,16 +355,18 @@ struct PlacedRoom {
 PlacedRoom PlaceRoom(const Pose2& frame) {
   PlacedRoom room;
   room.frame = frame;
-  auto add = [&](Vec2 a, Vec2 b) { room.segments.push_back({frame.Transform(a), frame.Transform(b)}); };
+  auto add = [&](Vec2 a, Vec2 b) {
+    room.segments.push_back({frame.Transform(a), frame.Transform(b)});
+  };
   auto box = [&](double x0, double y0, double x1, double y1) {
     add({x0, y0}, {x1, y0});
     add({x1, y0}, {x1, y1});
     add({x1, y1}, {x0, y1});
     add({x0, y1}, {x0, y0});
   };
-  box(0.6, 0.6, 6.1, 4.1);  // the room, 5.5 x 3.5 m
-  box(2.1, 1.6, 2.6, 2.1);  // pillar
-  box(1.1, 3.1, 1.6, 3.4);  // cabinet
+  box(0.6, 0.6, 6.1, 4.1);      // the room, 5.5 x 3.5 m
+  box(2.1, 1.6, 2.6, 2.1);      // pillar
+  box(1.1, 3.1, 1.6, 3.4);      // cabinet
   add({4.1, 0.6}, {4.1, 2.1});  // partial wall
   add({4.1, 2.1}, {5.1, 2.1});
   return room;
@@ -399,9 +401,10 @@ struct OffsetErrors {
     return m;
   }
   void Print(const char* what) const {
-    std::printf("%s: %zu cases, yaw mean %+.5f max %.5f rad, x mean %+.4f max %.4f m, y mean "
-                "%+.4f max %.4f m\n",
-                what, yaw.size(), Mean(yaw), MaxAbs(yaw), Mean(x), MaxAbs(x), Mean(y), MaxAbs(y));
+    std::printf(
+        "%s: %zu cases, yaw mean %+.5f max %.5f rad, x mean %+.4f max %.4f m, y mean "
+        "%+.4f max %.4f m\n",
+        what, yaw.size(), Mean(yaw), MaxAbs(yaw), Mean(x), MaxAbs(x), Mean(y), MaxAbs(y));
   }
   // Every case within the tolerances, and no sign bias: the mean error within a fifth of them.
   void Expect(double yaw_tol, double xy_tol) const {
@@ -569,11 +572,12 @@ DrivenMap MapWithOdometry(const SimRun& run, const OccupancyGrid& reference, boo
   out.grid = mapping.mapper().ToOccupancyGridLike(reference);
   out.metrics = CompareGrids(out.grid, reference);
   out.integrated = mapping.Trajectory().size();
-  std::printf("%s: %zu of %zu scans integrated, matching %.3f s, integrating %.3f s, max pose "
-              "error %.3f m\n",
-              scan_matching ? "scan-matched" : "raw odometry", out.integrated,
-              std::min(scans, run.scans.size()), mapping.MatchSeconds(),
-              mapping.IntegrateSeconds(), out.max_error_m);
+  std::printf(
+      "%s: %zu of %zu scans integrated, matching %.3f s, integrating %.3f s, max pose "
+      "error %.3f m\n",
+      scan_matching ? "scan-matched" : "raw odometry", out.integrated,
+      std::min(scans, run.scans.size()), mapping.MatchSeconds(), mapping.IntegrateSeconds(),
+      out.max_error_m);
   return out;
 }
 
@@ -692,9 +696,10 @@ TEST(MappingIntelLog, CorrectedPosesGiveWallsThatLineUp) {
   const double aligned = EndPointsOnWalls(grid, held_out, {});
   // The same scans 10 cm and 1 degree off their poses miss the walls far more often.
   const double shifted = EndPointsOnWalls(grid, held_out, {0.1, 0.0, 0.0175});
-  std::printf("intel: %d x %d cells, %zu held-out scans, end points on walls %.3f (shifted "
-              "%.3f)\n",
-              grid.width, grid.height, held_out.size(), aligned, shifted);
+  std::printf(
+      "intel: %d x %d cells, %zu held-out scans, end points on walls %.3f (shifted "
+      "%.3f)\n",
+      grid.width, grid.height, held_out.size(), aligned, shifted);
   EXPECT_GT(aligned, 0.8);
   EXPECT_LT(shifted, aligned - 0.1);
   // About 36 m x 36 m with the default margins; the map server files round-trip.

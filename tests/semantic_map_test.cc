@@ -83,7 +83,8 @@ TEST(SemanticObservation, PeopleAndLowConfidenceAreDropped) {
 
 // Observations of a table seen from around it: the points of the visible half of its
 // footprint, in the base frame of each robot pose, with noise.
-SemanticObservation ViewOf(const WorldObject& table, const Pose2& robot, Rng& rng, ObjectClass cls) {
+SemanticObservation ViewOf(const WorldObject& table, const Pose2& robot, Rng& rng,
+                           ObjectClass cls) {
   SemanticObservation o;
   o.cls = cls;
   o.confidence = 0.9f;
@@ -214,7 +215,8 @@ TEST(SemanticMapBuild, PeopleWalkingThroughTheTourStayOutOfTheMap) {
   // The distance from q to the segment a-b.
   auto to_segment = [](const Vec2& q, const Vec2& a, const Vec2& b) {
     const Vec2 d = b - a;
-    const double t = std::clamp(((q - a).x * d.x + (q - a).y * d.y) / (d.x * d.x + d.y * d.y), 0.0, 1.0);
+    const double t =
+        std::clamp(((q - a).x * d.x + (q - a).y * d.y) / (d.x * d.x + d.y * d.y), 0.0, 1.0);
     return (q - (a + d * t)).Norm();
   };
   for (const Landmark& l : r.landmarks.All()) {
@@ -223,7 +225,8 @@ TEST(SemanticMapBuild, PeopleWalkingThroughTheTourStayOutOfTheMap) {
     for (const WorldObject& o : world.objects) {
       if (o.dynamic) continue;
       const Polygon fp = ObjectFootprint(o);
-      static_object_there = static_object_there || ((fp[0] + fp[2]) * 0.5 - l.centroid).Norm() < 0.5;
+      static_object_there =
+          static_object_there || ((fp[0] + fp[2]) * 0.5 - l.centroid).Norm() < 0.5;
     }
     if (static_object_there) continue;
     for (const WorldObject* person : people) {
