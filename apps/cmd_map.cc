@@ -2,9 +2,12 @@
 // semloc map build --log LOG [--poses ground-truth|scan-matched] -o MAPDIR
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "apps/cli_common.h"
@@ -36,6 +39,35 @@ nlohmann::ordered_json GridJson(const GridMetrics& g) {
   return j;
 }
 
+// The pose error along a scan-matched tour: `trajectory.csv` (one row per integrated scan:
+// the estimated and the true base pose) and its summary for report.json.
+nlohmann::ordered_json PoseErrorJson(const SemanticMapBuildResult& r,
+                                     const std::filesystem::path& csv) {
+  std::ofstream out(csv);
+  out << "stamp_s,x,y,yaw_rad,true_x,true_y,true_yaw_rad,error_m,yaw_error_rad,score,matched\n";
+  double max_m = 0.0, sum2 = 0.0, max_yaw = 0.0, final_m = 0.0;
+  const size_t n = std::min(r.trajectory.size(), r.true_poses.size());
+  for (size_t i = 0; i < n; ++i) {
+    const Pose2& e = r.trajectory[i].pose;
+    const Pose2& t = r.true_poses[i];
+    const double err = std::hypot(e.x - t.x, e.y - t.y);
+    const double yaw = NormalizeAngle(e.yaw_rad - t.yaw_rad);
+    max_m = std::max(max_m, err);
+    max_yaw = std::max(max_yaw, std::abs(yaw));
+    sum2 += err * err;
+    final_m = err;
+    out << r.trajectory[i].stamp_s << ',' << e.x << ',' << e.y << ',' << e.yaw_rad << ',' << t.x
+        << ',' << t.y << ',' << t.yaw_rad << ',' << err << ',' << yaw << ','
+        << r.trajectory[i].score << ',' << (r.trajectory[i].matched ? 1 : 0) << '\n';
+  }
+  if (!out) throw InputError(csv.string(), 0, "", "cannot write the trajectory");
+  return {{"scans", n},
+          {"max_m", max_m},
+          {"rms_m", n > 0 ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0},
+          {"final_m", final_m},
+          {"max_yaw_rad", max_yaw}};
+}
+
 void BuildFromWorld(const MapBuildOptions& o) {
   const World world = LoadWorld(o.world);
   SemanticMapBuildParams p;
@@ -57,6 +89,11 @@ void BuildFromWorld(const MapBuildOptions& o) {
     nlohmann::ordered_json j;
     j["poses"] = p.poses == MappingPoses::kGroundTruth ? "ground-truth" : "scan-matched";
     j["grid"] = GridJson(r.grid_metrics);
+    if (!r.trajectory.empty()) {
+      j["pose_error"] = PoseErrorJson(r, staging / "trajectory.csv");
+      j["loop_closures"] = r.loop_closures;
+      j["pose_graph_s"] = r.pose_graph_s;
+    }
     const LandmarkMetrics& l = r.landmark_metrics;
     j["landmarks"] = {{"recall", l.recall},
                       {"precision", l.precision},
@@ -65,6 +102,17 @@ void BuildFromWorld(const MapBuildOptions& o) {
                       {"count", l.count},
                       {"static_objects", l.static_objects},
                       {"class_accuracy", l.class_accuracy}};
+    // Extension: the same numbers per class, for the classes of the world or the map.
+    nlohmann::ordered_json per_class = nlohmann::ordered_json::object();
+    for (const ClassLandmarkMetrics& c : l.per_class) {
+      per_class[std::string(ObjectClassName(c.cls))] = {
+          {"recall", c.recall},
+          {"precision", c.precision},
+          {"median_centroid_error_m", c.median_centroid_error_m},
+          {"count", c.count},
+          {"static_objects", c.static_objects}};
+    }
+    j["landmarks"]["per_class"] = per_class;
     j["wall_time_s"] = r.wall_time_s;
     j["sim_time_s"] = r.sim_time_s;
     j["scans"] = r.scans;
@@ -97,6 +145,7 @@ void BuildFromLog(const MapBuildOptions& o) {
   mp.mapper.resolution_m = o.resolution_m;
   const bool matched = o.poses == "scan-matched";
   mp.scan_matching = matched;
+  mp.keep_scans = matched;
   const auto t0 = std::chrono::steady_clock::now();
   ScanMatchedMapping mapping(mp);
   OccupancyMapper mapper(mp.mapper);
@@ -112,6 +161,11 @@ void BuildFromLog(const MapBuildOptions& o) {
       mapper.Integrate(s.scan, s.pose);
     }
     if (i % 50 == 0 || i + 1 == log.scans.size()) bar.Update(i + 1, log.scans.size());
+  }
+  if (matched) {  // the pose graph back end, then the grid from its poses
+    const PoseGraphMappingParams pg;
+    mapping.SetPoses(
+        OptimizeTrajectory(mapping.Trajectory(), mapping.Scans(), pg, mp.mapper).poses);
   }
   const OccupancyGrid grid = (matched ? mapping.mapper() : mapper).ToOccupancyGrid(10);
   const auto staging = StagingDir(o.out);

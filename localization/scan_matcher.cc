@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "worlds/input_error.h"
 
@@ -595,7 +596,23 @@ bool ScanMatchedMapping::AddScan(const OdometryReading& odometry, const LaserSca
   last_pose_ = mapped.pose;
   last_odom_ = odometry.pose;
   trajectory_.push_back(mapped);
+  if (params_.keep_scans) scans_.push_back(scan);
   return true;
+}
+
+void ScanMatchedMapping::SetPoses(const std::vector<Pose2>& poses) {
+  if (!params_.keep_scans || scans_.size() != trajectory_.size() ||
+      poses.size() != trajectory_.size()) {
+    throw std::logic_error("ScanMatchedMapping::SetPoses needs keep_scans and one pose per scan");
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  mapper_ = OccupancyMapper(params_.mapper);
+  for (size_t i = 0; i < poses.size(); ++i) {
+    trajectory_[i].pose = poses[i];
+    mapper_.Integrate(scans_[i], poses[i]);
+  }
+  if (!poses.empty()) last_pose_ = poses.back();
+  integrate_s_ += SecondsSince(t0);
 }
 
 }  // namespace semloc

@@ -226,6 +226,8 @@ struct ScanMatchedMappingParams {
   double min_score = 0.2;
   // false: dead reckoning, every pose from odometry alone (the raw-odometry baseline).
   bool scan_matching = true;
+  // Keep every integrated scan (Scans()), for SetPoses after a pose graph optimisation.
+  bool keep_scans = false;
 };
 
 // Throws InputError naming `source` and the field (and those of the nested structs).
@@ -257,6 +259,12 @@ class ScanMatchedMapping {
   // composed with the odometry increment since.
   Pose2 CurrentPose() const;
   const std::vector<MappedScan>& Trajectory() const { return trajectory_; }
+  // The integrated scans, one per trajectory entry (empty unless keep_scans).
+  const std::vector<LaserScan>& Scans() const { return scans_; }
+  // Replaces the integrated scans' poses (one per trajectory entry, e.g. optimised by a pose
+  // graph) and rebuilds the map from the kept scans at them; later scans continue from the
+  // last one. Requires keep_scans (std::logic_error otherwise, or for a size mismatch).
+  void SetPoses(const std::vector<Pose2>& poses);
   const OccupancyMapper& mapper() const { return mapper_; }
   // Wall time spent matching (building the field included) and integrating, seconds.
   double MatchSeconds() const { return match_s_; }
@@ -272,6 +280,7 @@ class ScanMatchedMapping {
   Pose2 last_odom_;    // its odometry pose
   Pose2 latest_odom_;  // the latest odometry pose seen
   std::vector<MappedScan> trajectory_;
+  std::vector<LaserScan> scans_;
   MapWindow window_;  // scratch: the map around the guess
   double match_s_ = 0.0, integrate_s_ = 0.0;
 };

@@ -40,6 +40,9 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   ScanMatchedMappingParams mp = p.mapping;
   mp.mapper.resolution_m = p.resolution_m;
   mp.scan_matching = p.poses == MappingPoses::kScanMatched;
+  const bool back_end = mp.scan_matching && p.pose_graph.enabled;
+  mp.keep_scans = back_end;
+  if (back_end) CheckPoseGraphMappingParams(p.pose_graph, "map build parameters");
   ScanMatchedMapping mapping(mp, start);  // odom frame origin = the start in the world frame
   OccupancyMapper truth_mapper(mp.mapper);
   SemanticMapper semantic(p.semantic);
@@ -67,7 +70,9 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
     if (sim.Step()) {
       ++r.scans;
       if (p.poses == MappingPoses::kScanMatched) {
-        mapping.AddScan(sim.OdometryNow(), sim.LastScan());
+        if (mapping.AddScan(sim.OdometryNow(), sim.LastScan())) {
+          r.true_poses.push_back(sim.TruePose());
+        }
         const double now_s = sim.LastScan().stamp_s;
         const Pose2 now_pose = mapping.CurrentPose();
         for (const PendingFrame& f : pending) {
@@ -102,12 +107,21 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
       progress(last_stop, tour->Stops().size(), sim.TimeS());
     }
   }
+  if (back_end) {
+    const auto tb = std::chrono::steady_clock::now();
+    const PoseGraphMappingResult g =
+        OptimizeTrajectory(mapping.Trajectory(), mapping.Scans(), p.pose_graph, mp.mapper);
+    mapping.SetPoses(g.poses);
+    r.loop_closures = g.closures;
+    r.pose_graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+  }
   RasterizeOptions ro;
   ro.resolution_m = p.resolution_m;
   const OccupancyGrid truth = RasterizeWorld(world, ro);
   const OccupancyMapper& mapper =
       p.poses == MappingPoses::kScanMatched ? mapping.mapper() : truth_mapper;
   r.grid = mapper.ToOccupancyGridLike(truth);
+  if (p.poses == MappingPoses::kScanMatched) r.trajectory = mapping.Trajectory();
   r.grid_metrics = CompareGrids(r.grid, truth);
   r.landmarks = semantic.Build();
   r.landmark_metrics = EvaluateLandmarks(r.landmarks, world);

@@ -8,10 +8,12 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "localization/grid_metrics.h"
 #include "localization/landmark_map.h"
 #include "localization/landmark_metrics.h"
+#include "localization/pose_graph_mapping.h"
 #include "localization/scan_matcher.h"
 #include "localization/semantic_mapper.h"
 #include "localization/semantic_observation.h"
@@ -26,13 +28,16 @@ enum class MappingPoses { kScanMatched, kGroundTruth };
 struct SemanticMapBuildParams {
   MappingPoses poses = MappingPoses::kScanMatched;
   uint64_t seed = 0;
-  double camera_hz = 3.0;       // frames used for the semantic layer per second
+  double camera_hz = 3.0;                      // frames used for the semantic layer per second
   std::string camera_preset = "d435_320x240";  // what the mapper needs; 640x480 also works
   // A safety cap on the tour against a controller that never finishes; a 100-room hotel
   // takes about 3 h of simulated time (2.5 min of wall time).
   double max_sim_time_s = 86400;
   double resolution_m = 0.05;
   ScanMatchedMappingParams mapping;
+  // Scan-matched poses only: the pose graph back end run once the tour is over; the grid is
+  // rebuilt from its poses (the landmarks keep the front end's poses of the moment).
+  PoseGraphMappingParams pose_graph;
   SemanticObservationParams observation;
   SemanticMapperParams semantic;
   SimulationParams sim;
@@ -50,6 +55,12 @@ struct SemanticMapBuildResult {
   int rooms_toured = 0;
   bool tour_complete = true;  // false: max_sim_time_s ended the tour first
   std::string egl_platform;
+  // Scan-matched poses only: every integrated scan (its final pose, after any optimisation)
+  // and the true base pose at it, for the pose error along the tour.
+  std::vector<MappedScan> trajectory;
+  std::vector<Pose2> true_poses;
+  int loop_closures = 0;      // edges of the pose graph's last round
+  double pose_graph_s = 0.0;  // wall time of the back end (closures, optimisation, rebuild)
 };
 
 // progress(done, total) is called after every tour stop.
