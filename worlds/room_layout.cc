@@ -306,25 +306,36 @@ RoomLayout PaperRoomLayout(int index, const RoomGeometry& g) {
   using C = ObjectClass;
   const Interior in = InteriorOf(g);
   const Vec2 sofa = FurnitureSize(C::kSofa);
-  // Every room has the same sofa against its back wall: a 2D lidar sees the same room four
-  // times over; tables and chairs show it only legs.
-  RoomLayout l{{C::kSofa, {0.8, -in.ay + 0.5 * sofa.x, M_PI / 2}}};
+  // Every room has the same shell and a sofa against its back wall, so a 2D lidar sees
+  // nearly the same room four times over; tables and chairs show it only legs. What tells
+  // the rooms apart is where the sofa stands along that wall and one solid piece (cabinet,
+  // wardrobe, TV stand, plant pot) on a different wall of each room. The paper's AMCL with
+  // 20,000 particles does find the true room (its figure 11), so its rooms differ to the
+  // lidar; with identical sofas and nothing but legs to differ, even a filter started with
+  // equal mass at the truth and at its three twins picked the truth only by chance (9 of
+  // 30 trials; notes/amcl_results.md).
+  const double sofa_x[4] = {0.8, -1.5, 1.8, -0.5};
+  RoomLayout l{{C::kSofa, {sofa_x[index % 4], -in.ay + 0.5 * sofa.x, M_PI / 2}}};
   switch (index % 4) {
     case 0:  // table in the middle, two chairs at its long sides
       l.push_back({C::kTable, {-0.6, 0.0, 0.0}});
       l.push_back({C::kChair, {-0.6, -0.65, M_PI / 2}});
       l.push_back({C::kChair, {-0.6, 0.65, -M_PI / 2}});
+      l.push_back({C::kCabinet, {in.ax - 0.2, 1.0, M_PI}});
       break;
     case 1:  // three chairs along the left wall
       for (double y : {-1.2, -0.4, 0.4}) l.push_back({C::kChair, {-in.ax + 0.3, y, 0.0}});
+      l.push_back({C::kWardrobe, {in.ax - 0.3, -0.5, M_PI}});
       break;
     case 2:  // table by the right wall, one chair at its end
       l.push_back({C::kTable, {in.ax - 0.6, 0.9, M_PI / 2}});
       l.push_back({C::kChair, {in.ax - 0.6, 0.05, M_PI / 2}});
+      l.push_back({C::kTv, {-in.ax + 0.2, -0.5, 0.0}});
       break;
     default:  // two chairs facing the sofa
       l.push_back({C::kChair, {0.3, 0.2, -M_PI / 2}});
       l.push_back({C::kChair, {1.3, 0.2, -M_PI / 2}});
+      l.push_back({C::kPlant, {-in.ax + 0.35, -in.ay + 0.35, 0.0}});
       break;
   }
   return l;
