@@ -1,6 +1,7 @@
 #include "localization/landmark_metrics.h"
 
 #include <algorithm>
+#include <array>
 #include <tuple>
 
 namespace semloc {
@@ -36,7 +37,8 @@ LandmarkMetrics EvaluateLandmarks(const LandmarkMap& map, const World& world,
       const double d = (centres[oi] - l.centroid).Norm();
       if (o.dynamic) {
         // A person anywhere along its walk.
-        for (const Vec2& w : o.waypoints) near_dynamic = near_dynamic || (w - l.centroid).Norm() < 1.0;
+        for (const Vec2& w : o.waypoints)
+          near_dynamic = near_dynamic || (w - l.centroid).Norm() < 1.0;
         near_dynamic = near_dynamic || d < match_radius_m;
         continue;
       }
@@ -53,10 +55,31 @@ LandmarkMetrics EvaluateLandmarks(const LandmarkMap& map, const World& world,
   std::sort(pairs.begin(), pairs.end());
   std::vector<bool> lm_used(lms.size(), false), obj_used(world.objects.size(), false);
   std::vector<double> errors;
+  std::array<std::vector<double>, kObjectClassCount> class_errors;
   for (const auto& [d, li, oi] : pairs) {
     if (lm_used[li] || obj_used[oi]) continue;
     lm_used[li] = obj_used[oi] = true;
     errors.push_back(d);
+    class_errors[static_cast<int>(lms[li].cls)].push_back(d);
+  }
+  std::array<int, kObjectClassCount> class_objects{}, class_landmarks{};
+  for (size_t oi : statics) ++class_objects[static_cast<int>(world.objects[oi].cls)];
+  for (const Landmark& l : lms) ++class_landmarks[static_cast<int>(l.cls)];
+  for (int c = 0; c < kObjectClassCount; ++c) {
+    if (class_objects[c] == 0 && class_landmarks[c] == 0) continue;
+    ClassLandmarkMetrics cm;
+    cm.cls = static_cast<ObjectClass>(c);
+    cm.static_objects = class_objects[c];
+    cm.count = class_landmarks[c];
+    std::vector<double>& e = class_errors[c];
+    cm.matched = static_cast<int>(e.size());
+    cm.recall = cm.static_objects ? static_cast<double>(cm.matched) / cm.static_objects : 1.0;
+    cm.precision = cm.count ? static_cast<double>(cm.matched) / cm.count : 1.0;
+    if (!e.empty()) {
+      std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+      cm.median_centroid_error_m = e[e.size() / 2];
+    }
+    m.per_class.push_back(cm);
   }
   m.matched = static_cast<int>(errors.size());
   m.recall = statics.empty() ? 1.0 : static_cast<double>(m.matched) / statics.size();

@@ -12,10 +12,29 @@ namespace semloc {
 namespace {
 constexpr int64_t kCellOffset = 1 << 20;  // cell indices in [-2^20, 2^20): +-52 km at 5 cm
 
-// Classes whose standard shape (worlds/furniture.cc) is a solid box to the floor with its
-// front facing the room: the camera sees a face that collects most of the points.
-bool SolidBox(ObjectClass cls) {
-  return cls == ObjectClass::kWardrobe || cls == ObjectClass::kCabinet || cls == ObjectClass::kBed;
+// Classes whose standard shape (worlds/furniture.cc) is solid from the floor to above the
+// camera: the camera sees their near faces only.
+bool SolidToTheFloor(ObjectClass cls) {
+  return cls == ObjectClass::kBed || cls == ObjectClass::kCabinet ||
+         cls == ObjectClass::kWardrobe || cls == ObjectClass::kSofa || cls == ObjectClass::kTv;
+}
+
+// The area shared by two landmarks' footprint rectangles.
+double FootprintOverlap(const Landmark& a, const Landmark& b) {
+  auto rect = [](const Landmark& l) {
+    return cv::RotatedRect(
+        cv::Point2f(static_cast<float>(l.centroid.x), static_cast<float>(l.centroid.y)),
+        cv::Size2f(static_cast<float>(l.length_m), static_cast<float>(l.width_m)),
+        static_cast<float>(l.yaw_rad * 180.0 / M_PI));
+  };
+  std::vector<cv::Point2f> region;
+  if (cv::rotatedRectangleIntersection(rect(a), rect(b), region) == cv::INTERSECT_NONE ||
+      region.size() < 3) {
+    return 0.0;
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(region, hull);
+  return cv::contourArea(hull);
 }
 }  // namespace
 
@@ -93,6 +112,8 @@ void SemanticMapper::Integrate(const std::vector<SemanticObservation>& observati
       ++c.observations;
       c.last_frame = frame;
     }
+    c.evidence += std::min(
+        1.0, static_cast<double>(o.points_base.size()) / std::max(1.0, params_.evidence_points));
     c.confidence_sum += o.confidence;
     const Vec2 to_robot = robot_pose.Position() - centroid;
     if (to_robot.Norm() > 1e-9) {
@@ -111,6 +132,7 @@ LandmarkMap SemanticMapper::Build() const {
   std::vector<Landmark> kept;
   for (const Candidate& c : candidates_) {
     if (c.observations < params_.min_observations) continue;
+    if (c.evidence < params_.min_evidence) continue;
     const double confidence = c.confidence_sum / static_cast<double>(c.observations);
     if (confidence < params_.min_mean_confidence) continue;
     // Footprint from the cells hit often enough (single hits are noise and mask bleed).
@@ -142,52 +164,24 @@ LandmarkMap SemanticMapper::Build() const {
       std::swap(len, wid);
       yaw += M_PI / 2;
     }
-    if (params_.complete_footprints && c.views > 0 && SolidBox(l.cls)) {
-      // Seen from one side: the near face gathers the most hits (a vertical face stacks its
-      // pixels in a row of cells; the top and the floor bleed spread out), so the object's
-      // centre lies half its standard depth behind the most-hit row across the view.
-      const Vec2 view = c.view_sum * (1.0 / static_cast<double>(c.views));
-      const double depth = FurnitureSize(l.cls).x;  // along the heading, which faces the room
-      if (view.Norm() >= params_.completion_min_view && depth > 0.0) {
-        const Vec2 a = view * (1.0 / view.Norm());
-        std::unordered_map<int64_t, int64_t> rows;  // row across the view -> hits
-        for (const auto& [key, hits] : cells) {
-          if (hits < threshold) continue;
-          const Vec2 p = CellCentre(key);
-          rows[static_cast<int64_t>(std::floor((p.x * a.x + p.y * a.y) / params_.cell_m))] += hits;
-        }
-        int64_t face_row = 0, face_hits = -1;
-        for (const auto& [row, hits] : rows) {
-          if (hits > face_hits || (hits == face_hits && row > face_row)) {
-            face_row = row;
-            face_hits = hits;
-          }
-        }
-        const double face = (static_cast<double>(face_row) + 0.5) * params_.cell_m;
-        const double along = l.centroid.x * a.x + l.centroid.y * a.y;
-        l.centroid = l.centroid + a * (face - 0.5 * depth - along);
+    if (params_.complete_footprints && c.views > 0) {
+      std::vector<WeightedCell> weighted;
+      for (const auto& [key, hits] : cells) {
+        if (hits >= threshold) weighted.push_back({CellCentre(key), static_cast<double>(hits)});
       }
-    } else if (params_.complete_footprints && c.views > 0) {
-      const Vec2 standard = FurnitureSize(l.cls);
-      const double big = std::max(standard.x, standard.y), small = std::min(standard.x, standard.y);
-      if (small > 0.0) {
-        // Which standard side the rectangle's long side is: the one its length is nearer.
-        const bool long_is_big = std::abs(len - big) <= std::abs(len - small);
-        const Vec2 view = c.view_sum * (1.0 / static_cast<double>(c.views));
-        const Vec2 u{std::cos(yaw), std::sin(yaw)}, v{-std::sin(yaw), std::cos(yaw)};
-        auto complete = [&](const Vec2& axis, double* extent, double target) {
-          const double along = view.x * axis.x + view.y * axis.y;
-          const double deficit = target - *extent;
-          if (deficit <= params_.cell_m || std::abs(along) < params_.completion_min_view) return;
-          l.centroid = l.centroid - axis * ((along > 0.0 ? 0.5 : -0.5) * deficit);
-          *extent = target;
-        };
-        complete(u, &len, long_is_big ? big : small);
-        complete(v, &wid, long_is_big ? small : big);
-        if (wid > len) {
-          std::swap(len, wid);
-          yaw += M_PI / 2;
-        }
+      FootprintFitParams fp = params_.completion;
+      fp.cell_m = params_.cell_m;
+      // Only a solid object hides its far part behind the faces the camera sees; under an open
+      // one (legs and a top) the camera sees the top's underside across the footprint, and
+      // evidence shorter than the footprint is centred on.
+      const Vec2 view =
+          SolidToTheFloor(l.cls) ? c.view_sum * (1.0 / static_cast<double>(c.views)) : Vec2{};
+      const FootprintFit fit = FitStandardFootprint(weighted, FurnitureSize(l.cls), view, fp);
+      if (fit.ok) {
+        l.centroid = fit.centre;
+        yaw = fit.yaw_rad;
+        len = fit.length_m;
+        wid = fit.width_m;
       }
     }
     l.yaw_rad = NormalizeAngle(std::remainder(yaw, M_PI));
@@ -210,6 +204,13 @@ LandmarkMap SemanticMapper::Build() const {
       const Landmark& weak = kept[order[oj]];
       if ((weak.centroid - strong.centroid).Norm() < params_.duplicate_distance_m &&
           weak.observations <= params_.duplicate_ratio * strong.observations) {
+        dropped[order[oj]] = true;
+      }
+      // Furniture never overlaps: a weaker footprint lying largely inside a stronger one is
+      // a fragment of the same object (a face seen from elsewhere founded its own candidate
+      // and was completed to the standard footprint too) or the same object twice.
+      if (weak.cls == strong.cls && FootprintOverlap(weak, strong) >=
+                                        params_.duplicate_overlap * weak.length_m * weak.width_m) {
         dropped[order[oj]] = true;
       }
       // The same object under the same label twice (seen from two sides, each view founding
