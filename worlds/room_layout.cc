@@ -31,8 +31,8 @@ struct RecipeItem {
 
 using Recipe = std::vector<RecipeItem>;
 
-constexpr double kClearance = 0.05;   // between items
-constexpr double kDoorZone = 1.2;     // kept clear in front of the door (square side)
+constexpr double kClearance = 0.05;  // between items
+constexpr double kDoorZone = 1.2;    // kept clear in front of the door (square side)
 
 struct Interior {
   double ax, ay;  // half extents of the usable floor
@@ -58,9 +58,9 @@ bool Fits(const RoomGeometry& g, const RoomLayout& placed, ObjectClass cls, cons
   if (ConvexPolygonsOverlap(fp, door)) return false;
   // Inflate this footprint by the clearance for the overlap test (except against the item a
   // chair is drawn up to).
-  const Polygon grown = OrientedBox(
-      {0.5 * (fp[0].x + fp[2].x), 0.5 * (fp[0].y + fp[2].y), pose.yaw_rad},
-      (fp[1] - fp[0]).Norm() + 2 * kClearance, (fp[3] - fp[0]).Norm() + 2 * kClearance);
+  const Polygon grown =
+      OrientedBox({0.5 * (fp[0].x + fp[2].x), 0.5 * (fp[0].y + fp[2].y), pose.yaw_rad},
+                  (fp[1] - fp[0]).Norm() + 2 * kClearance, (fp[3] - fp[0]).Norm() + 2 * kClearance);
   for (size_t i = 0; i < placed.size(); ++i) {
     const Polygon other = FootprintAt(placed[i].cls, placed[i].local);
     if (ConvexPolygonsOverlap(static_cast<int>(i) == ignore_target ? fp : grown, other)) {
@@ -173,8 +173,10 @@ RoomLayout PlaceRecipe(const Recipe& recipe, const RoomGeometry& g, Rng& rng) {
 Recipe BaseRecipe(const std::string& t, const RoomGeometry& g) {
   using C = ObjectClass;
   if (t == "hotel") {
-    return {{C::kBed, Anchor::kWall},   {C::kWardrobe, Anchor::kWall},
-            {C::kDesk, Anchor::kWall},  {C::kChair, Anchor::kFacing, 2},
+    return {{C::kBed, Anchor::kWall},
+            {C::kWardrobe, Anchor::kWall},
+            {C::kDesk, Anchor::kWall},
+            {C::kChair, Anchor::kFacing, 2},
             {C::kTv, Anchor::kWall}};
   }
   if (t == "ward") {
@@ -194,8 +196,10 @@ Recipe BaseRecipe(const std::string& t, const RoomGeometry& g) {
             {C::kCabinet, Anchor::kWall}, {C::kPlant, Anchor::kFree}};
   }
   if (t == "paper") {
-    return {{C::kSofa, Anchor::kBackWall}, {C::kTable, Anchor::kFree},
-            {C::kChair, Anchor::kFacing, 1}, {C::kChair, Anchor::kFacing, 1}};
+    return {{C::kSofa, Anchor::kBackWall},
+            {C::kTable, Anchor::kFree},
+            {C::kChair, Anchor::kFacing, 1},
+            {C::kChair, Anchor::kFacing, 1}};
   }
   return {};  // classroom: see ClassroomLayout
 }
@@ -226,7 +230,7 @@ RoomLayout ClassroomLayout(const RoomGeometry& g, int drop_cols, int drop_rows,
   const Interior in = InteriorOf(g);
   const double pitch_x = 1.7, pitch_y = 1.5;
   const int cols = std::max(1, static_cast<int>((2 * in.ax - 0.8) / pitch_x) - drop_cols);
-  const double front = -in.ay + 2.0;         // teacher zone
+  const double front = -in.ay + 2.0;            // teacher zone
   const double back = in.ay - kDoorZone - 0.2;  // keep the door zone free
   const int rows = std::max(1, static_cast<int>((back - front) / pitch_y) - drop_rows);
   for (int attempt = 0; attempt < 200; ++attempt) {
@@ -378,7 +382,8 @@ bool LayoutFits(const RoomLayout& layout, const RoomGeometry& g) {
   wall({-hx, hy}, {hx, hy});
   wall({-hx, hy + landing}, {hx, hy + landing});
   w.doors.push_back({0, 3, g.door_x_m + hx, g.door_width_m});
-  w.rooms.push_back({0, "corridor", {{-hx, hy}, {hx, hy}, {hx, hy + landing}, {-hx, hy + landing}}});
+  w.rooms.push_back(
+      {0, "corridor", {{-hx, hy}, {hx, hy}, {hx, hy + landing}, {-hx, hy + landing}}});
   w.rooms.push_back({1, "room", {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}}});
   int id = 0;
   for (const Placement& p : layout) {
