@@ -350,6 +350,26 @@ void PhysicsWorld::WalkPath(Walker& w, double dt_s) const {
   }
 }
 
+bool PhysicsWorld::YieldsToRobot(Walker& w, double dt_s) const {
+  if (params_.person_yield_gap_m <= 0.0 || w.speed_mps <= 0.0 || w.waypoints.empty()) return false;
+  const b2Vec2 rp = robot_body_->GetPosition();
+  const double dx = rp.x - w.position.x, dy = rp.y - w.position.y;
+  const double gap = std::sqrt(dx * dx + dy * dy) - w.reach_m - robot_reach_m_;
+  // Ahead: the robot's centre within the cone about the direction the person walks (the
+  // current leg's heading, toward its target waypoint).
+  const Vec2 to = w.waypoints[w.target] - w.position;
+  const double walk_yaw = to.Norm() > 1e-9 ? std::atan2(to.y, to.x) : w.yaw_rad;
+  const bool ahead =
+      std::abs(NormalizeAngle(std::atan2(dy, dx) - walk_yaw)) <= params_.person_yield_cone_rad;
+  if (gap < params_.person_yield_gap_m && ahead && w.waited_s < params_.person_max_wait_s) {
+    w.waited_s += dt_s;
+    return true;
+  }
+  // The wait ends when the way is clear; a person that gave up waits again only after that.
+  if (gap >= params_.person_yield_gap_m || !ahead) w.waited_s = 0.0;
+  return false;
+}
+
 void PhysicsWorld::SteerBody(Walker& w, double dt_s) {
   // Bounding circles: the gap could close at the person's speed plus the robot's fastest point.
   const b2Vec2 rp = robot_body_->GetPosition();
@@ -382,7 +402,7 @@ void PhysicsWorld::Step(double dt_s) {
   ApplyRobotCommand(dt_s);
   for (Walker& w : people_) {
     SteerBody(w, dt_s);  // from where the person stands before the step
-    WalkPath(w, dt_s);
+    if (!YieldsToRobot(w, dt_s)) WalkPath(w, dt_s);
     if (!w.in_step) continue;
     // Steer the body onto the path: the velocities that carry it exactly onto the new pose.
     const b2Vec2 p = w.body->GetPosition();

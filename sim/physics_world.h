@@ -70,6 +70,18 @@ struct PhysicsParams {
   // (1.4 m/s) and the Waffle's 0.26 m/s a person joins about 0.5 m before it could touch the
   // robot, 25 steps of 100 Hz to spare; a contact needs only the step in which it forms.
   double person_wake_horizon_s = 0.25;
+  // People yield to the robot: a person stops when the gap between its bounding circle and
+  // the robot's, ahead of it (within person_yield_cone_rad of its heading), is below
+  // person_yield_gap_m, and walks on once the robot has moved out of the way, or after
+  // person_max_wait_s (then it walks as if the robot were not there, so a robot parked in a
+  // doorway cannot stop a walk for ever). 0.45 m: the near edge of the personal distance
+  // people keep from one another (Hall, "The Hidden Dimension", 1966: 0.45-1.2 m); +-60
+  // degrees: the sector ahead that pedestrians watch when steering around others. Without
+  // yielding a walking person, a kinematic body, shoves the robot aside (up to 0.6 m between
+  // two scans), which no wheel odometry records. person_yield_gap_m 0: people do not yield.
+  double person_yield_gap_m = 0.45;
+  double person_yield_cone_rad = M_PI / 3.0;
+  double person_max_wait_s = 5.0;
 };
 
 // Default physics step: 100 Hz, fine enough that the robot at 0.26 m/s moves 2.6 mm a step.
@@ -88,8 +100,7 @@ class PhysicsWorld {
  public:
   // Builds the bodies of `world` (copied where needed; the World may go away afterwards) and
   // the robot of `robot` at the origin; place it with ResetRobot before stepping.
-  PhysicsWorld(const World& world, const RobotDescription& robot,
-               const PhysicsParams& params = {});
+  PhysicsWorld(const World& world, const RobotDescription& robot, const PhysicsParams& params = {});
   ~PhysicsWorld();
   PhysicsWorld(PhysicsWorld&&) noexcept;
   PhysicsWorld& operator=(PhysicsWorld&&) noexcept;
@@ -160,6 +171,7 @@ class PhysicsWorld {
     double body_yaw_rad = 0.0;  // the heading shown, turning toward yaw_rad at a bounded rate
     double reach_m = 0.0;       // radius about position of a circle holding every leg
     bool in_step = false;       // the body is enabled and steered by velocity
+    double waited_s = 0.0;      // how long it has stood yielding to the robot
   };
 
   // The static body, created on first use.
@@ -169,6 +181,8 @@ class PhysicsWorld {
   void BuildRobot();
   // Walks person w along its loop by dt_s, turning its shown heading toward the leg's.
   void WalkPath(Walker& w, double dt_s) const;
+  // Whether person w stands this step to let the robot by (person_yield_gap_m).
+  bool YieldsToRobot(Walker& w, double dt_s) const;
   // Moves person w into or out of the Box2D step by its distance from the robot, and steers an
   // enabled body onto the path.
   void SteerBody(Walker& w, double dt_s);

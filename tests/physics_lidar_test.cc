@@ -200,8 +200,11 @@ TEST(PhysicsPeople, PersonWalksItsWaypointLoop) {
   // Up to (1.5, 1) by t = 2 s, down to (1.5, -1) by t = 6 s, up again.
   const struct {
     double t_s, y_m, yaw_rad;
-  } expect[] = {{1, 0.5, M_PI / 2}, {3, 0.5, -M_PI / 2}, {5, -0.5, -M_PI / 2},
-                {7, -0.5, M_PI / 2}, {9, 0.5, M_PI / 2}};
+  } expect[] = {{1, 0.5, M_PI / 2},
+                {3, 0.5, -M_PI / 2},
+                {5, -0.5, -M_PI / 2},
+                {7, -0.5, M_PI / 2},
+                {9, 0.5, M_PI / 2}};
   int step = 0;
   for (const auto& e : expect) {
     while (step < static_cast<int>(std::lround(e.t_s / kPhysicsStepS))) {
@@ -319,8 +322,7 @@ TEST(LidarNoise, GaussianErrorAndDropoutsMatchTheParameters) {
   EXPECT_NEAR(sd, p.sigma_range_m, 0.03 * p.sigma_range_m);
   // Binomial: mean n p, sd sqrt(n p (1 - p)); five sd either way.
   const double expect = beams * p.dropout_prob;
-  EXPECT_NEAR(static_cast<double>(dropouts), expect,
-              5 * std::sqrt(expect * (1 - p.dropout_prob)));
+  EXPECT_NEAR(static_cast<double>(dropouts), expect, 5 * std::sqrt(expect * (1 - p.dropout_prob)));
 }
 
 TEST(LidarNoise, ProportionalNoiseGrowsWithRange) {
@@ -648,7 +650,9 @@ TEST(PhysicsPeople, OnlyPeopleNearTheRobotAreInTheStepAndTheyPushIt) {
   w.objects[walker].waypoints = {{4.0, 0.27}, {-4.0, 0.27}};
   w.objects[walker].speed_mps = 1.4;
   const int stander = AddObject(w, ObjectClass::kPerson, {0.0, 3.0, 0.0});
-  PhysicsWorld world(w, kRobot);
+  PhysicsParams pp;
+  pp.person_yield_gap_m = 0.0;  // people that do not yield (by default they do, below)
+  PhysicsWorld world(w, kRobot, pp);
   world.ResetRobot({0.0, 0.0, 0.0});
   ASSERT_EQ(world.PeopleCount(), 2u);
   ASSERT_EQ(world.PersonObjectIndex(1), stander);
@@ -682,6 +686,52 @@ TEST(PhysicsPeople, OnlyPeopleNearTheRobotAreInTheStepAndTheyPushIt) {
   EXPECT_EQ(hit.kind, SurfaceKind::kObject);
   EXPECT_EQ(hit.index, stander);
   EXPECT_NEAR(hit.range_m, 2.9 - 0.06 - (1.5 - 0.064), 1e-4);
+}
+
+// People yield: a person walking straight at a robot standing in its way stops short of it
+// (the gap between their bounding circles at least person_yield_gap_m less one step's walk),
+// the robot is not touched, and the person walks on once the robot has moved away.
+TEST(PhysicsPeople, APersonStopsForTheRobotAheadAndWalksOnWhenItMoves) {
+  World w = WallAt(6.0);
+  const int walker = AddObject(w, ObjectClass::kPerson, {-4.0, 0.0, 0.0});
+  w.objects[walker].waypoints = {{4.0, 0.0}, {-4.0, 0.0}};
+  w.objects[walker].speed_mps = 1.4;
+  const PhysicsParams pp;
+  ASSERT_GT(pp.person_yield_gap_m, 0.0);
+  PhysicsWorld world(w, kRobot, pp);
+  world.ResetRobot({0.0, 0.0, 0.0});
+  for (int s = 0; s < 400; ++s) {  // 4 s: at 1.4 m/s it would have passed the robot
+    world.Step();
+    EXPECT_FALSE(world.RobotInContact()) << "step " << s;
+  }
+  const Pose2 stopped = world.PersonPose(0);
+  EXPECT_LT(stopped.x, -0.5);
+  EXPECT_GT(stopped.x, -1.2);  // it walked up to the robot, then stood
+  const Pose2 robot = world.RobotPose();
+  EXPECT_NEAR(robot.x, 0.0, 1e-6);
+  EXPECT_NEAR(robot.y, 0.0, 1e-6);
+  // Standing: another second changes nothing.
+  for (int s = 0; s < 100; ++s) world.Step();
+  EXPECT_NEAR(world.PersonPose(0).x, stopped.x, 1e-9);
+  // The robot leaves the path: the walk resumes and reaches the far waypoint.
+  world.ResetRobot({0.0, 2.5, 0.0});
+  for (int s = 0; s < 400; ++s) world.Step();
+  EXPECT_GT(world.PersonPose(0).x, 3.0);
+}
+
+// A robot that stays in the way does not stop a walk for ever: after person_max_wait_s the
+// person walks on (and, a kinematic body, pushes the robot aside).
+TEST(PhysicsPeople, AWaitingPersonWalksOnAfterTheMaximumWait) {
+  World w = WallAt(6.0);
+  const int walker = AddObject(w, ObjectClass::kPerson, {-4.0, 0.27, 0.0});
+  w.objects[walker].waypoints = {{4.0, 0.27}, {-4.0, 0.27}};
+  w.objects[walker].speed_mps = 1.4;
+  PhysicsParams pp;
+  pp.person_max_wait_s = 1.0;
+  PhysicsWorld world(w, kRobot, pp);
+  world.ResetRobot({0.0, 0.0, 0.0});
+  for (int s = 0; s < 500; ++s) world.Step();  // 2.5 s of walking, 1 s of waiting, then on
+  EXPECT_GT(world.PersonPose(0).x, 1.0);
 }
 
 }  // namespace

@@ -190,9 +190,10 @@ TEST(LandmarkMetrics, MatchesByClassAndDistance) {
 // People walking the corridor while the coverage tour crosses it (`semloc map build` of a
 // paper world with three people, ground-truth poses): no landmark of theirs enters the
 // semantic map, none lies on their paths (unless it is a static object there), and the grid
-// stays accurate. (Ground truth: with scan-matched poses a person walking into the robot
-// shoves it by up to 0.6 m between two scans, which the wheel odometry never sees and the
-// matcher's 0.3 m window does not reach; that is the poses, not the people in the map.)
+// stays accurate. (Ground truth: people now yield to the robot instead of shoving it, but
+// with scan-matched poses a person standing close in a doorway hides most of the scan and the
+// matcher locks onto a rotation 90 degrees off in the corridor; that is the poses, not the
+// people in the map.)
 TEST(SemanticMapBuild, PeopleWalkingThroughTheTourStayOutOfTheMap) {
   GeneratorParams gp;
   gp.template_name = "paper";
@@ -210,11 +211,9 @@ TEST(SemanticMapBuild, PeopleWalkingThroughTheTourStayOutOfTheMap) {
   const SemanticMapBuildResult r = BuildSemanticMap(world, p);
   ASSERT_GT(r.frames, 100);
   EXPECT_EQ(r.landmark_metrics.dynamic_in_map, 0);
-  // 14 of the 18 static objects with the session-4 paper rooms: with people in the doorway
-  // the tour gives up most of room 2 (its sofa and tv stand are never seen) and the plant in
-  // room 3's far corner, and room 0's sofa lands 0.67 m off; without people the same
-  // tour recovers all 18.
-  EXPECT_GE(r.landmark_metrics.recall, 0.75);
+  // 17 of 18 measured; before people yielded to the robot the tour covered little of room 2
+  // in this world (14 of 18).
+  EXPECT_GE(r.landmark_metrics.recall, 0.85);
   EXPECT_GE(r.grid_metrics.occupied_f1, 0.9);
   // The distance from q to the segment a-b.
   auto to_segment = [](const Vec2& q, const Vec2& a, const Vec2& b) {
