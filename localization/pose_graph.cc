@@ -9,6 +9,13 @@
 
 namespace semloc {
 
+Eigen::Matrix3d EdgeInformation(double sigma_translation_m, double sigma_rotation_rad) {
+  Eigen::Matrix3d omega = Eigen::Matrix3d::Zero();
+  omega(0, 0) = omega(1, 1) = 1.0 / (sigma_translation_m * sigma_translation_m);
+  omega(2, 2) = 1.0 / (sigma_rotation_rad * sigma_rotation_rad);
+  return omega;
+}
+
 void CheckPoseGraphParams(const PoseGraphParams& p, const std::string& source) {
   auto fail = [&](const char* field, const std::string& what) {
     throw InputError(source, 0, field, what);

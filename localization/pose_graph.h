@@ -42,6 +42,10 @@ struct PoseGraphParams {
 // that is negative or not finite, a Huber threshold that is not positive.
 void CheckPoseGraphParams(const PoseGraphParams& params, const std::string& source);
 
+// The information matrix Omega = diag(1/sigma_t^2, 1/sigma_t^2, 1/sigma_r^2) of an edge whose
+// translation and rotation errors are independent with these standard deviations.
+Eigen::Matrix3d EdgeInformation(double sigma_translation_m, double sigma_rotation_rad);
+
 struct PoseGraphEdge {
   int from = 0, to = 0;
   Pose2 measurement;  // z_ij: the pose of `to` in the frame of `from`

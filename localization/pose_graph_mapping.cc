@@ -23,16 +23,7 @@ void CheckPoseGraphMappingParams(const PoseGraphMappingParams& p, const std::str
   }
 }
 
-namespace {
-
-Eigen::Matrix3d Information(double sigma_t, double sigma_r) {
-  Eigen::Matrix3d omega = Eigen::Matrix3d::Zero();
-  omega(0, 0) = omega(1, 1) = 1.0 / (sigma_t * sigma_t);
-  omega(2, 2) = 1.0 / (sigma_r * sigma_r);
-  return omega;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 PoseGraphMappingResult OptimizeTrajectory(const std::vector<MappedScan>& trajectory,
                                           const std::vector<LaserScan>& scans,
@@ -53,7 +44,7 @@ PoseGraphMappingResult OptimizeTrajectory(const std::vector<MappedScan>& traject
   // disagrees with them.
   std::vector<PoseGraphEdge> chain;
   const Eigen::Matrix3d chain_omega =
-      Information(params.chain_sigma_translation_m, params.chain_sigma_rotation_rad);
+      EdgeInformation(params.chain_sigma_translation_m, params.chain_sigma_rotation_rad);
   for (size_t k = 1; k < trajectory.size(); ++k) {
     PoseGraphEdge e;
     e.from = static_cast<int>(k - 1);
@@ -63,7 +54,7 @@ PoseGraphMappingResult OptimizeTrajectory(const std::vector<MappedScan>& traject
     chain.push_back(e);
   }
   const Eigen::Matrix3d closure_omega =
-      Information(params.closure.sigma_translation_m, params.closure.sigma_rotation_rad);
+      EdgeInformation(params.closure.sigma_translation_m, params.closure.sigma_rotation_rad);
   LoopClosureDetector detector(params.closure, mapper);
   for (int round = 0; round < params.rounds; ++round) {
     const std::vector<LoopClosure> closures = detector.Find(result.poses, stamps, scans);

@@ -15,6 +15,7 @@
 #include "robot/carmen_log.h"
 #include "robot/coverage_tour.h"
 #include "sim/simulation.h"
+#include "tests/scan_cast.h"
 #include "tests/test_util.h"
 #include "worlds/generator.h"
 #include "worlds/input_error.h"
@@ -23,6 +24,9 @@
 
 namespace semloc {
 namespace {
+
+using testing::CastScan;
+using testing::Segment;
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
@@ -244,10 +248,6 @@ void PrintMetrics(const char* what, const GridMetrics& m) {
 // A room whose walls run along cell centres of the 5 cm lattice at the origin, so that the
 // occupied cells' centres lie exactly on the surfaces, with a pillar, a partial wall and a
 // cabinet inside: every direction is constrained.
-struct Segment {
-  Vec2 a, b;
-};
-
 std::vector<Segment> KnownRoom() {
   auto c = [](int k) { return (k + 0.5) * 0.05; };  // the centre of cell k
   std::vector<Segment> s;
@@ -279,32 +279,6 @@ OccupancyGrid KnownRoomGrid(const std::vector<Segment>& segments) {
     }
   }
   return grid;
-}
-
-// An LDS-01-like scan of the segments (360 beams, 0.12-3.5 m, 5 mm noise) from `base`.
-LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& base, Rng& rng) {
-  LaserScan scan;
-  scan.angle_increment_rad = 2.0 * M_PI / 360.0;
-  scan.range_min_m = 0.12;
-  scan.range_max_m = 3.5;
-  scan.sensor_pose = {-0.064, 0.0, 0.0};
-  const Pose2 laser = base.Compose(scan.sensor_pose);
-  for (int i = 0; i < 360; ++i) {
-    const double a = laser.yaw_rad + scan.BeamAngle(static_cast<size_t>(i));
-    const Vec2 dir{std::cos(a), std::sin(a)};
-    double best = std::numeric_limits<double>::infinity();
-    for (const Segment& seg : segments) {
-      // laser + t dir = seg.a + u (seg.b - seg.a), t > 0, u in [0, 1].
-      const Vec2 e = seg.b - seg.a, w = seg.a - laser.Position();
-      const double den = dir.Cross(e);
-      if (std::abs(den) < 1e-12) continue;
-      const double t = w.Cross(e) / den, u = w.Cross(dir) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-    }
-    const double r = best + rng.Normal(0.0, 0.005);
-    scan.ranges_m.push_back(r < scan.range_max_m ? static_cast<float>(r) : kInf);
-  }
-  return scan;
 }
 
 TEST(ScanMatcher, RecoversAPlantedOffsetOnAKnownMap) {

@@ -15,6 +15,7 @@
 #include "localization/scan_matcher.h"
 #include "robot/coverage_tour.h"
 #include "sim/simulation.h"
+#include "tests/scan_cast.h"
 #include "worlds/generator.h"
 #include "worlds/input_error.h"
 #include "worlds/random.h"
@@ -23,12 +24,8 @@
 namespace semloc {
 namespace {
 
-Eigen::Matrix3d Info(double sigma_t, double sigma_r) {
-  Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-  m(0, 0) = m(1, 1) = 1.0 / (sigma_t * sigma_t);
-  m(2, 2) = 1.0 / (sigma_r * sigma_r);
-  return m;
-}
+using testing::CastScan;
+using testing::Segment;
 
 // A square loop of 4 x 10 steps of 0.5 m with a quarter turn at each corner.
 std::vector<Pose2> SquareLoop() {
@@ -48,7 +45,7 @@ TEST(PoseGraph, ConsistentGraphIsAFixedPoint) {
   for (const Pose2& p : truth) graph.AddNode(p);
   for (size_t k = 1; k < truth.size(); ++k) {
     graph.AddEdge({static_cast<int>(k - 1), static_cast<int>(k),
-                   RelativePose(truth[k - 1], truth[k]), Info(0.02, 0.002), false});
+                   RelativePose(truth[k - 1], truth[k]), EdgeInformation(0.02, 0.002), false});
   }
   const PoseGraphSummary s = graph.Optimize();
   EXPECT_LT(s.final_chi2, 1e-12);
@@ -75,12 +72,12 @@ TEST(PoseGraph, LoopClosureRemovesInjectedDrift) {
     z.yaw_rad += 0.01;  // the injected drift
     dead_reckoning = dead_reckoning.Compose(z);
     graph.AddNode(dead_reckoning);
-    graph.AddEdge({k - 1, k, z, Info(0.02, 0.02), false});
+    graph.AddEdge({k - 1, k, z, EdgeInformation(0.02, 0.02), false});
   }
   const double drift_before =
       (dead_reckoning.Position() - truth[static_cast<size_t>(n - 1)].Position()).Norm();
   EXPECT_GT(drift_before, 1.0);
-  graph.AddEdge({0, n - 1, Pose2{}, Info(0.001, 0.0001), true});
+  graph.AddEdge({0, n - 1, Pose2{}, EdgeInformation(0.001, 0.0001), true});
   const PoseGraphSummary s = graph.Optimize();
   EXPECT_LT(s.final_chi2, s.initial_chi2 * 0.01);
   double worst = 0.0;
@@ -112,10 +109,10 @@ TEST(PoseGraph, WrongRobustClosureIsDownweighted) {
   for (int k = 1; k < n; ++k) {
     graph.AddEdge({k - 1, k,
                    RelativePose(truth[static_cast<size_t>(k - 1)], truth[static_cast<size_t>(k)]),
-                   Info(0.02, 0.002), false});
+                   EdgeInformation(0.02, 0.002), false});
   }
-  graph.AddEdge({0, n - 1, Pose2{}, Info(0.05, 0.005), true});
-  graph.AddEdge({0, 20, Pose2{2.0, 0.0, 0.0}, Info(0.05, 0.005), true});  // wrong
+  graph.AddEdge({0, n - 1, Pose2{}, EdgeInformation(0.05, 0.005), true});
+  graph.AddEdge({0, 20, Pose2{2.0, 0.0, 0.0}, EdgeInformation(0.05, 0.005), true});  // wrong
   const PoseGraphSummary s = graph.Optimize();
   EXPECT_EQ(s.downweighted_edges, 1);
   double worst = 0.0;
@@ -146,10 +143,6 @@ TEST(PoseGraph, BadParametersAreNamed) {
 
 // --- Loop-closure detection -----------------------------------------------------------------
 
-struct Segment {
-  Vec2 a, b;
-};
-
 // A 6 m x 3 m room with a pillar and a cabinet: every direction is constrained.
 std::vector<Segment> Room() {
   std::vector<Segment> s;
@@ -163,31 +156,6 @@ std::vector<Segment> Room() {
   box(2.0, 1.0, 2.4, 1.4);
   box(4.2, 2.3, 5.0, 3.0);
   return s;
-}
-
-LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& base, Rng& rng) {
-  LaserScan scan;
-  scan.angle_increment_rad = 2.0 * M_PI / 360.0;
-  scan.range_min_m = 0.12;
-  scan.range_max_m = 3.5;
-  scan.sensor_pose = {-0.064, 0.0, 0.0};
-  const Pose2 laser = base.Compose(scan.sensor_pose);
-  for (int i = 0; i < 360; ++i) {
-    const double a = laser.yaw_rad + scan.BeamAngle(static_cast<size_t>(i));
-    const Vec2 dir{std::cos(a), std::sin(a)};
-    double best = std::numeric_limits<double>::infinity();
-    for (const Segment& seg : segments) {
-      const Vec2 e = seg.b - seg.a, w = seg.a - laser.Position();
-      const double den = dir.Cross(e);
-      if (std::abs(den) < 1e-12) continue;
-      const double t = w.Cross(e) / den, u = w.Cross(dir) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-    }
-    const double r = best + rng.Normal(0.0, 0.005);
-    scan.ranges_m.push_back(r < scan.range_max_m ? static_cast<float>(r)
-                                                 : std::numeric_limits<float>::infinity());
-  }
-  return scan;
 }
 
 // Out along the room and back, 1 node per second; on the way back the estimates carry a
