@@ -68,8 +68,9 @@ TopDownRenderParams ParseVideoSize(const std::string& text) {
   std::stringstream ss(text);
   if (!(ss >> w >> x >> h) || x != 'x' || !ss.eof() || w < 64 || h < 64 || w > 7680 || h > 4320 ||
       w % 4 != 0 || h % 2 != 0) {
-    throw InputError("command line", 0, "--video-size",
-                     "expected WIDTHxHEIGHT, width a multiple of 4, height even, got '" + text + "'");
+    throw InputError(
+        "command line", 0, "--video-size",
+        "expected WIDTHxHEIGHT, width a multiple of 4, height even, got '" + text + "'");
   }
   p.width = w;
   p.height = h;
@@ -87,10 +88,12 @@ Pose2 ParseStart(const std::string& text) {
       v.push_back(std::stod(item, &used));
       if (used != item.size()) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw InputError("command line", 0, "--start", "expected X,Y,YAW numbers, got '" + text + "'");
+      throw InputError("command line", 0, "--start",
+                       "expected X,Y,YAW numbers, got '" + text + "'");
     }
   }
-  if (v.size() != 3) throw InputError("command line", 0, "--start", "expected X,Y,YAW, got '" + text + "'");
+  if (v.size() != 3)
+    throw InputError("command line", 0, "--start", "expected X,Y,YAW, got '" + text + "'");
   return {v[0], v[1], v[2]};
 }
 
@@ -164,18 +167,20 @@ void LocalizeInWorld(const LocalizeOptions& o) {
     const TrialSetup left_setup(so, {o.compare});
     if (!shown) shown = left_setup.landmarks();
     SideBySideRecorder recorder(setup.grid(), shown.get(), o.compare, o.method, vo);
-    const TrialRecord left = left_setup.RunFrom(o.compare, o.particles, o.trial, trial_seed,
-                                                start, nullptr, recorder.LeftObserver());
+    const TrialRecord left = left_setup.RunFrom(o.compare, o.particles, o.trial, trial_seed, start,
+                                                nullptr, recorder.LeftObserver());
     rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st,
                         recorder.RightObserver());
     recorder.Close();
     std::cerr << o.compare << " (left): "
-              << (left.summary.success ? "success" : (left.summary.converged ? "WRONG convergence"
-                                                                            : "not converged"))
+              << (left.summary.success
+                      ? "success"
+                      : (left.summary.converged ? "WRONG convergence" : "not converged"))
               << " after " << left.summary.iterations << " updates\n";
   } else if (recording) {
     TrialRecorder recorder(setup.grid(), shown.get(), o.method, vo);
-    rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st, recorder.Observer());
+    rec =
+        setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st, recorder.Observer());
     recorder.Close();
   } else {
     rec = setup.RunFrom(o.method, o.particles, o.trial, trial_seed, start, &st);
@@ -194,7 +199,9 @@ void LocalizeInWorld(const LocalizeOptions& o) {
     j["semantic"] = {{"landmark_particles", st.landmark_particles},
                      {"fallback_uniform", st.fallback_uniform},
                      {"frames", st.frames},
-                     {"twins_seeded", st.twins_seeded},
+                     {"twins_found", st.twins_found},
+                     {"twins_told_apart", st.twins_told_apart},
+                     {"twin_switches", st.twin_switches},
                      {"epsilon", sp2->epsilon},
                      {"ring_sigma_m", sp2->ring_sigma_m},
                      {"switches",
@@ -207,9 +214,10 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   }
   WriteJsonFile(j, o.report);
   std::cerr << o.method << " with " << r.particles << " particles: "
-            << (r.summary.success ? "success" : (r.summary.converged ? "WRONG convergence" : "not converged"))
-            << " after " << r.summary.iterations << " updates, final error " << r.summary.final_error_m
-            << " m; wrote " << o.report << "\n";
+            << (r.summary.success ? "success"
+                                  : (r.summary.converged ? "WRONG convergence" : "not converged"))
+            << " after " << r.summary.iterations << " updates, final error "
+            << r.summary.final_error_m << " m; wrote " << o.report << "\n";
 }
 
 // Replays a CARMEN log (localization/log_replay.h): the filter starts uniform at scan
@@ -249,8 +257,8 @@ void LocalizeOnLog(const LocalizeOptions& o) {
   j["odom_alpha"] = o.odom_alpha;
   WriteJsonFile(j, o.report);
   std::cerr << "log replay from scan " << o.start_scan << ": "
-            << (r.summary.success ? "success" : (r.summary.converged ? "WRONG convergence"
-                                                                     : "not converged"))
+            << (r.summary.success ? "success"
+                                  : (r.summary.converged ? "WRONG convergence" : "not converged"))
             << " after " << r.summary.iterations << " updates, final error "
             << r.summary.final_error_m << " m; wrote " << o.report << "\n";
 }
@@ -275,8 +283,10 @@ void AddLocalizeCommands(CLI::App& app) {
   loc->add_option("--camera-preset", o.camera_preset,
                   "Semantic methods: RGB-D camera preset (d435_320x240 or d435_640x480)")
       ->capture_default_str();
-  loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")->capture_default_str();
-  loc->add_option("--max-sim-time", o.max_sim_time_s, "Cap on simulated seconds")->capture_default_str();
+  loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")
+      ->capture_default_str();
+  loc->add_option("--max-sim-time", o.max_sim_time_s, "Cap on simulated seconds")
+      ->capture_default_str();
   loc->add_option("--odom-alpha", o.odom_alpha,
                   "Log replay: odometry noise (alpha1..4) on the corrected-pose increments")
       ->capture_default_str();
@@ -296,8 +306,10 @@ void AddLocalizeCommands(CLI::App& app) {
     if (o.world.empty() == o.log.empty()) {
       throw InputError("command line", 0, "--world/--log", "give exactly one of --world and --log");
     }
-    if (o.max_iterations < 1) throw InputError("command line", 0, "--max-iterations", "must be >= 1");
-    if (!(o.max_sim_time_s > 0)) throw InputError("command line", 0, "--max-sim-time", "must be positive");
+    if (o.max_iterations < 1)
+      throw InputError("command line", 0, "--max-iterations", "must be >= 1");
+    if (!(o.max_sim_time_s > 0))
+      throw InputError("command line", 0, "--max-sim-time", "must be positive");
     if (!(o.odom_alpha >= 0)) throw InputError("command line", 0, "--odom-alpha", "must be >= 0");
     if (o.world.empty()) {
       LocalizeOnLog(o);

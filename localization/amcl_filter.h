@@ -50,8 +50,8 @@
 
 #include "localization/amcl_beams.h"
 #include "localization/amcl_map.h"
-#include "localization/amcl_params.h"
 #include "localization/amcl_parallel.h"
+#include "localization/amcl_params.h"
 #include "localization/amcl_recovery.h"
 #include "localization/beam_model.h"
 #include "localization/convergence.h"
@@ -106,9 +106,7 @@ class Amcl {
   void SetInjectionSampler(PoseSampler sampler);
   // Adds a measurement model to every Reweight (called once per filter update, only when the
   // scan has a usable beam); an empty function removes it.
-  void SetExtraLogLikelihood(ExtraLogLikelihood model) {
-    extra_log_likelihood_ = std::move(model);
-  }
+  void SetExtraLogLikelihood(ExtraLogLikelihood model) { extra_log_likelihood_ = std::move(model); }
 
   // --- The filter ---------------------------------------------------------------------
   // One filter update from the odometry and scan of the same instant, when the motion since
@@ -146,6 +144,8 @@ class Amcl {
   const LikelihoodAverage& w_slow() const { return w_slow_; }
   const LikelihoodAverage& w_fast() const { return w_fast_; }
   const AmclParams& params() const { return params_; }
+  // The beams the last update weighed the particles with (empty before the first).
+  const ScanBeams& last_beams() const { return beams_; }
   const AmclMap& map() const { return *map_; }
   const std::shared_ptr<const AmclMap>& shared_map() const { return map_; }
 

@@ -7,24 +7,18 @@ namespace semloc {
 
 namespace {
 
-constexpr int kTwinCandidates = 256;  // proposal draws searched for twins per update
-constexpr int kMaxTwins = 8;
-constexpr double kTwinRadiusM = 0.75;  // a twin's neighbourhood (about one cluster)
-constexpr double kTwinYawRad = 0.5;
-constexpr double kTwinSeedSigmaM = 0.15;  // seeded particles around a twin
-constexpr double kTwinSeedSigmaYawRad = 0.1;
 // The guard runs once a cluster dominates: before, the belief is multimodal anyway.
 constexpr double kGuardMaxWeight = 0.5;
-// A detection supports a pose when it is 3 times likelier there than as clutter.
-constexpr double kSupportLogRatio = 1.1;
-// Seedings in a row that the next update kills before a twin is forgotten.
-constexpr int kMaxTwinStrikes = 2;
-
-// The inverse of a rigid transform: InversePose(p).Compose(p) is the identity.
-Pose2 InversePose(const Pose2& p) {
-  const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
-  return {-(c * p.x + s * p.y), -(-s * p.x + c * p.y), NormalizeAngle(-p.yaw_rad)};
-}
+// An estimate that moves farther than this between two updates has jumped (a recovery, a
+// switch of clusters): its twins are those of another place and are opened afresh.
+constexpr double kEstimateJumpM = 1.0;
+// Refinement of a hypothesis pose: coarse steps of two map cells and 0.04 rad, kRefineSteps
+// each way (+-0.3 m, +-0.12 rad at 0.05 m cells: about three standard deviations of a
+// transform fitted to five landmark centroids with 0.08 m errors, the built maps' median),
+// then one cell and 0.02 rad.
+constexpr double kRefineStepRad = 0.02;
+constexpr int kRefineSteps = 3;
+constexpr size_t kMaxTwins = 64;
 
 }  // namespace
 
@@ -34,7 +28,11 @@ SemanticLocalizer::SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmark
     : map_(map),
       params_(params),
       proposal_(std::move(landmarks), std::move(map), params),
-      rng_(seed, 0x5e3a) {}
+      rng_(seed, 0x5e3a) {
+  if (params_.ambiguity_guard) {
+    symmetries_ = std::make_unique<LandmarkSymmetries>(proposal_.model().landmarks());
+  }
+}
 
 bool SemanticLocalizer::NeedsFramesEveryUpdate() const {
   return params_.measurement_model || params_.semantic_recovery || params_.ambiguity_guard ||
@@ -118,82 +116,165 @@ void SemanticLocalizer::AddLateLandmarkPart(Amcl& filter) {
   if (drawn > 0) filter.SetParticles(poses);
 }
 
-void SemanticLocalizer::FindTwins(const Pose2& estimate) {
-  const std::vector<SemanticObservation>& frame = proposal_.observations();
-  const SemanticMeasurementModel& model = proposal_.model();
-  // Only a pose pinned by two landmarks has twins (one landmark leaves a whole ring).
-  if (model.SupportingDetections(frame, estimate, kSupportLogRatio) < 2) return;
-  const double estimate_ll = model.FrameLogLikelihood(frame, estimate);
-  const Pose2 to_estimate = InversePose(estimate);
-  // Poses the frame fits as well as the estimate, far from it: candidates of the proposal.
-  for (int c = 0; c < kTwinCandidates; ++c) {
-    const std::optional<Pose2> p =
-        proposal_.SamplePair(rng_.UniformInt(proposal_.PairCount()), rng_);
-    if (!p || PositionError(*p, estimate) < params_.twin_separation_m) continue;
-    if (model.FrameLogLikelihood(frame, *p) < estimate_ll - params_.twin_max_log_deficit) continue;
-    if (model.SupportingDetections(frame, *p, kSupportLogRatio) < 2) continue;
-    bool known = false;
-    for (const TwinTransform& t : twins_) {
-      known = known || PositionError(t.transform.Compose(estimate), *p) < params_.twin_separation_m;
-    }
-    if (known || static_cast<int>(twins_.size()) + 2 > kMaxTwins) continue;
-    // Remembered as the map transform from the estimate to the twin, and its inverse (should
-    // the twin turn out to be the truth, the estimate becomes its twin).
-    const Pose2 t = p->Compose(to_estimate);
-    twins_.push_back({t, 0});
-    twins_.push_back({InversePose(t), 0});
+double SemanticLocalizer::ReportedMaxWeight(const Amcl& filter) const {
+  double odds = 1.0;
+  for (const TwinHypothesis& t : twins_) odds += std::exp(std::min(t.log_odds, 50.0));
+  return filter.max_weight() / odds;
+}
+
+bool SemanticLocalizer::Covered(const std::vector<Pose2>& list, const Pose2& t,
+                                const Pose2& estimate) const {
+  const Pose2 twin = t.Compose(estimate);
+  for (const Pose2& k : list) {
+    if (PositionError(k.Compose(estimate), twin) < params_.twin_separation_m) return true;
+  }
+  return false;
+}
+
+void SemanticLocalizer::OpenTwins(const Pose2& estimate) {
+  std::vector<Pose2> open;
+  for (const TwinHypothesis& t : twins_) open.push_back(t.transform);
+  const OccupancyGrid& g = map_->grid;
+  for (const Pose2& found : symmetries_->transforms()) {
+    if (twins_.size() >= kMaxTwins) break;
+    if (PositionError(found.Compose(estimate), estimate) < params_.twin_separation_m) continue;
+    if (Covered(open, found, estimate) || Covered(told_apart_, found, estimate)) continue;
+    const std::optional<Pose2> t = symmetries_->FitAt(found, estimate.Position());
+    if (!t) continue;
+    const CellIndex cell = g.WorldToCell(t->Compose(estimate).Position());
+    if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) continue;
+    twins_.push_back({*t, 0.0});
+    open.push_back(*t);
+    ++stats_.twins_found;
   }
 }
 
-void SemanticLocalizer::GuardTwins(Amcl& filter) {
-  if (filter.max_weight() < kGuardMaxWeight) return;
-  const Pose2 estimate = filter.estimate();
-  if (!proposal_.empty()) FindTwins(estimate);
-  if (twins_.empty()) return;
+void SemanticLocalizer::CommonBeams(const Amcl& filter, const Pose2& x, const Pose2& y) {
+  const ScanBeams& beams = filter.last_beams();
+  const OccupancyGrid& g = map_->grid;
+  auto known = [&](const Pose2& pose, size_t k) {
+    const CellIndex c = g.WorldToCell(pose.Transform({beams.end_x_m[k], beams.end_y_m[k]}));
+    if (!g.Inside(c.x, c.y)) return false;
+    const int8_t v = g.At(c.x, c.y);
+    return CellOccupied(v) || CellFree(v);
+  };
+  common_beams_.clear();
+  for (size_t k = 0; k < beams.size(); ++k) {
+    if (known(x, k) && known(y, k)) common_beams_.push_back(static_cast<uint32_t>(k));
+  }
+}
 
-  // A remembered twin the belief holds survived the last laser and semantic update: it is
-  // still indistinguishable. One that is missing is seeded again, up to kMaxTwinStrikes times
-  // in a row; a twin the updates keep killing has been told apart and is forgotten.
-  const ParticleSet& ps = filter.particles();
-  std::vector<Pose2> missing;
-  for (size_t k = 0; k < twins_.size();) {
-    const Pose2 twin = twins_[k].transform.Compose(estimate);
-    double w = 0.0;
-    for (size_t i = 0; i < ps.size(); ++i) {
-      if (std::hypot(ps.x_m[i] - twin.x, ps.y_m[i] - twin.y) < kTwinRadiusM &&
-          std::abs(NormalizeAngle(ps.yaw_rad[i] - twin.yaw_rad)) < kTwinYawRad) {
-        w += ps.weight[i];
+double SemanticLocalizer::LogLikelihoodOnCommonBeams(const Amcl& filter, const Pose2& x) const {
+  // The filter's likelihood field (likelihood_field_model.h) on the last update's beams.
+  const AmclParams& p = filter.params();
+  const ScanBeams& beams = filter.last_beams();
+  const OccupancyGrid& g = map_->grid;
+  const bool product = p.laser_model_type == LaserModelType::kLikelihoodFieldProb;
+  const double inv_2s2 = 1.0 / (2.0 * p.laser_sigma_hit * p.laser_sigma_hit);
+  const double rand_term = beams.range_max_m > 0.0 ? p.laser_z_rand / beams.range_max_m : 0.0;
+  double sum = 0.0;
+  for (const uint32_t k : common_beams_) {
+    const CellIndex c = g.WorldToCell(x.Transform({beams.end_x_m[k], beams.end_y_m[k]}));
+    const double d =
+        g.Inside(c.x, c.y)
+            ? map_->distance_m[static_cast<size_t>(c.y) * static_cast<size_t>(g.width) +
+                               static_cast<size_t>(c.x)]
+            : map_->max_distance_m;
+    const double pz = p.laser_z_hit * std::exp(-d * d * inv_2s2) + rand_term;
+    sum += product ? std::log(pz) : pz * pz * pz;
+  }
+  double ll = product ? sum : std::log1p(sum);
+  if (params_.measurement_model) {
+    ll += proposal_.model().FrameLogLikelihood(proposal_.observations(), x);
+  }
+  return ll;
+}
+
+Pose2 SemanticLocalizer::Refine(const Amcl& filter, const Pose2& x) const {
+  // Coarse to fine: steps of two cells and 0.04 rad over +-3 steps, then one cell and 0.02
+  // rad around the best.
+  const double cell = map_->grid.resolution_m;
+  Pose2 best = x;
+  double best_ll = -INFINITY;
+  for (const double scale : {2.0, 1.0}) {
+    const int n = scale > 1.0 ? kRefineSteps : 1;
+    const Pose2 centre = best;
+    for (int i = -n; i <= n; ++i) {
+      for (int j = -n; j <= n; ++j) {
+        for (int k = -n; k <= n; ++k) {
+          const Pose2 c{centre.x + i * scale * cell, centre.y + j * scale * cell,
+                        NormalizeAngle(centre.yaw_rad + k * scale * kRefineStepRad)};
+          const double ll = LogLikelihoodOnCommonBeams(filter, c);
+          if (ll > best_ll) {
+            best_ll = ll;
+            best = c;
+          }
+        }
       }
     }
-    if (w >= 0.25 * params_.twin_share) {
-      twins_[k++].strikes = 0;
-      continue;
-    }
-    const OccupancyGrid& g = map_->grid;
-    const CellIndex cell = g.WorldToCell(twin.Position());
-    const bool free = g.Inside(cell.x, cell.y) && CellFree(g.At(cell.x, cell.y));
-    if (!free || ++twins_[k].strikes > kMaxTwinStrikes) {
+  }
+  return best;
+}
+
+void SemanticLocalizer::GuardTwins(Amcl& filter) {
+  if (!symmetries_ || filter.max_weight() < kGuardMaxWeight) return;
+  Pose2 estimate = filter.estimate();
+  if (tracking_ && PositionError(estimate, last_estimate_) > kEstimateJumpM) {
+    twins_.clear();
+    told_apart_.clear();
+  }
+  tracking_ = true;
+  OpenTwins(estimate);
+
+  // The evidence of this update: each hypothesis and the estimate at their best fit nearby.
+  // Both on the beams that end on known cells at both poses, so that the two are scored on
+  // the same evidence; each refined around its own pose on those beams. The twin is refined
+  // around the symmetry's image each time, never from the last refinement: a twin that
+  // followed its own best fit would random-walk off the copy.
+  for (TwinHypothesis& t : twins_) {
+    const Pose2 twin = t.transform.Compose(estimate);
+    CommonBeams(filter, estimate, twin);
+    t.log_odds += LogLikelihoodOnCommonBeams(filter, Refine(filter, twin)) -
+                  LogLikelihoodOnCommonBeams(filter, Refine(filter, estimate));
+  }
+  for (size_t k = 0; k < twins_.size();) {
+    if (twins_[k].log_odds < -params_.twin_told_apart_log_ratio) {
+      told_apart_.push_back(twins_[k].transform);
       twins_.erase(twins_.begin() + static_cast<std::ptrdiff_t>(k));
-      continue;
-    }
-    missing.push_back(twin);
-    ++k;
-  }
-  if (missing.empty()) return;
-  std::vector<Pose2> poses(ps.size());
-  for (size_t i = 0; i < ps.size(); ++i) poses[i] = ps.Pose(i);
-  const size_t per_twin = std::max<size_t>(
-      1, static_cast<size_t>(std::lround(params_.twin_share * static_cast<double>(ps.size()))));
-  for (const Pose2& t : missing) {
-    for (size_t k = 0; k < per_twin; ++k) {
-      // Replace a random particle: after resampling every particle weighs the same.
-      poses[rng_.UniformInt(poses.size())] = {rng_.Normal(t.x, kTwinSeedSigmaM),
-                                              rng_.Normal(t.y, kTwinSeedSigmaM),
-                                              rng_.Normal(t.yaw_rad, kTwinSeedSigmaYawRad)};
+      ++stats_.twins_told_apart;
+    } else {
+      ++k;
     }
   }
-  stats_.twins_seeded += static_cast<int>(missing.size());
-  filter.SetParticles(poses);
+
+  // A twin the updates prefer takes the belief: every particle moves by its transform, and
+  // the hypotheses are re-expressed from the new estimate (the old one among them).
+  size_t best = twins_.size();
+  for (size_t k = 0; k < twins_.size(); ++k) {
+    if (twins_[k].log_odds > params_.twin_switch_log_ratio &&
+        (best == twins_.size() || twins_[k].log_odds > twins_[best].log_odds)) {
+      best = k;
+    }
+  }
+  if (best < twins_.size()) {
+    const Pose2 t = twins_[best].transform;
+    const double l = twins_[best].log_odds;
+    const Pose2 back = InversePose(t);
+    const ParticleSet& ps = filter.particles();
+    std::vector<Pose2> poses(ps.size());
+    for (size_t i = 0; i < ps.size(); ++i) poses[i] = t.Compose(ps.Pose(i));
+    std::vector<TwinHypothesis> moved;
+    for (size_t k = 0; k < twins_.size(); ++k) {
+      if (k != best) moved.push_back({twins_[k].transform.Compose(back), twins_[k].log_odds - l});
+    }
+    moved.push_back({back, -l});
+    for (Pose2& c : told_apart_) c = c.Compose(back);
+    twins_ = std::move(moved);
+    filter.SetParticles(poses);
+    estimate = t.Compose(estimate);
+    ++stats_.twin_switches;
+  }
+  last_estimate_ = estimate;
 }
 
 }  // namespace semloc

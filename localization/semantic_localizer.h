@@ -13,17 +13,23 @@
 //                  (e) Augmented MCL's injected poses come from its landmark proposal;
 //   after update   (g) AfterUpdate: a belief that started uniform gets its landmark part
 //                  from the first frame with a pair;
-//                  (f) AfterUpdate: twins of the estimate (poses the frame's observations fit
-//                  as well as the estimate, with at least two detections pinning each down,
-//                  more than twin_separation_m away) are remembered as map transforms from
-//                  the estimate. A twin the belief does not hold gets twin_share of the
-//                  particles, so a belief that resampling collapsed onto one of several
-//                  identical places becomes multimodal again and the next laser and semantic
-//                  update, not chance, decides between them; a twin the updates kill three
-//                  times in a row has been told apart and is forgotten. While a twin
-//                  survives, Max_weight stays below the convergence threshold
-//                  (convergence.h, the one definition, unchanged). Seeding replaces the
-//                  belief, which restarts Augmented MCL's averages (Amcl::SetParticles).
+//                  (f) AfterUpdate: honesty under ambiguity. The twins of the estimate x
+//                  are the poses T x for the map's landmark symmetries T that hold at x
+//                  (landmark_symmetry.h: the landmarks around x and around T x are copies
+//                  of each other), more than twin_separation_m away. Each twin is a
+//                  hypothesis beside the particle filter, carried rigidly with the
+//                  estimate: every update adds to its log odds against the estimate the
+//                  difference of the laser's and the semantic frame's log-likelihoods at
+//                  the two poses (each refined by a local search, so that an error of T
+//                  or of the map is not counted as evidence; the laser only on beams that
+//                  end on cells the map knows at both poses: a corner one tour left
+//                  unobserved in one room is no evidence). The estimate's posterior among
+//                  its twins, 1 / (1 + sum_k exp(log odds_k)), scales Max_weight
+//                  (ReportedMaxWeight), so convergence (convergence.h, the one definition)
+//                  waits until the updates have told every twin apart
+//                  (log odds < -twin_told_apart_log_ratio). A twin that becomes likelier
+//                  than the estimate by twin_switch_log_ratio takes the belief: the
+//                  particles are moved by T and the estimate becomes a twin.
 #pragma once
 
 #include <functional>
@@ -33,6 +39,7 @@
 #include "localization/amcl_filter.h"
 #include "localization/landmark_map.h"
 #include "localization/landmark_ring_proposal.h"
+#include "localization/landmark_symmetry.h"
 #include "localization/semantic_initialization.h"
 #include "localization/semantic_observation.h"
 #include "localization/semantic_params.h"
@@ -46,7 +53,9 @@ struct SemanticLocalizerStats {
   int landmark_particles = 0;  // N of the initial belief
   bool fallback_uniform = false;
   int frames = 0;                   // frames used after initialisation
-  int twins_seeded = 0;             // (f) twin hypotheses re-seeded
+  int twins_found = 0;              // (f) twin hypotheses opened
+  int twins_told_apart = 0;         // (f) closed by the evidence
+  int twin_switches = 0;            // (f) the belief moved to a twin
   int late_landmark_iteration = 0;  // (g) the filter update that added the landmark part
 };
 
@@ -67,6 +76,9 @@ class SemanticLocalizer {
   // (g) and (f) after each filter update (nothing unless late_landmark_part or
   // ambiguity_guard is on).
   void AfterUpdate(Amcl& filter);
+  // Max_weight of `filter` times the estimate's posterior among its open twins (f); the
+  // filter's own Max_weight when no twin is open.
+  double ReportedMaxWeight(const Amcl& filter) const;
 
   bool NeedsFramesEveryUpdate() const;
   const SemanticParams& params() const { return params_; }
@@ -76,17 +88,30 @@ class SemanticLocalizer {
  private:
   void AddLateLandmarkPart(Amcl& filter);
   void GuardTwins(Amcl& filter);
-  // Adds the twins of the estimate that the current frame reveals to twins_.
-  void FindTwins(const Pose2& estimate);
+  // Opens the twins of `estimate` that no open or closed hypothesis covers.
+  void OpenTwins(const Pose2& estimate);
+  // Whether transform t puts the estimate within twin_separation_m of a hypothesis in `list`.
+  bool Covered(const std::vector<Pose2>& list, const Pose2& t, const Pose2& estimate) const;
+  // The beams of the last update that end on known map cells at both x and y.
+  void CommonBeams(const Amcl& filter, const Pose2& x, const Pose2& y);
+  // The laser (on those beams) and semantic log-likelihood of the current update at x.
+  double LogLikelihoodOnCommonBeams(const Amcl& filter, const Pose2& x) const;
+  // x moved to the best pose (on the common beams) within about 0.3 m and 0.12 rad of it.
+  Pose2 Refine(const Amcl& filter, const Pose2& x) const;
 
-  // (f) a twin of the estimate: the map transform taking the estimate to it (identical
-  // rooms are copies of each other under one rigid transform, which holds as the robot
-  // moves), and how many times in a row it was seeded and then killed.
-  struct TwinTransform {
+  // (f) a twin: the map transform taking the estimate to it (identical rooms are copies of
+  // each other under one rigid transform, which holds as the robot moves; fixed from the
+  // landmarks) and its log odds.
+  struct TwinHypothesis {
     Pose2 transform;
-    int strikes = 0;
+    double log_odds = 0.0;
   };
-  std::vector<TwinTransform> twins_;
+  std::unique_ptr<LandmarkSymmetries> symmetries_;
+  std::vector<TwinHypothesis> twins_;
+  std::vector<uint32_t> common_beams_;
+  std::vector<Pose2> told_apart_;  // transforms of the closed hypotheses
+  bool tracking_ = false;
+  Pose2 last_estimate_;
 
   std::shared_ptr<const AmclMap> map_;
   SemanticParams params_;

@@ -104,8 +104,8 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Flag<P>("semantic_recovery", &P::semantic_recovery),
       Flag<P>("late_landmark_part", &P::late_landmark_part),
       Flag<P>("ambiguity_guard", &P::ambiguity_guard),
-      Real<P>("twin_share", &P::twin_share, 0.0, 0.5, true),
-      Real<P>("twin_max_log_deficit", &P::twin_max_log_deficit, 0.0, 1000.0, false),
+      Real<P>("twin_told_apart_log_ratio", &P::twin_told_apart_log_ratio, 0.0, 1000.0, true),
+      Real<P>("twin_switch_log_ratio", &P::twin_switch_log_ratio, 0.0, 1000.0, true),
       Real<P>("twin_separation_m", &P::twin_separation_m, 0.0, 1000.0, true),
   };
   return fields;

@@ -98,15 +98,17 @@ struct SemanticParams {
   // uniform, as for most starts facing a wall), the first later frame with a pair replaces
   // epsilon of the particles by draws of its proposal, as Algorithm 2 would have at the start.
   bool late_landmark_part = false;
-  // (f) honesty under ambiguity: keep the twins of the estimate alive (poses where the same
-  // landmarks sit at the same ranges and bearings and the laser fits as well), so the
-  // filter stays multimodal and Max_weight stays below 0.99 until something tells them apart.
+  // (f) honesty under ambiguity: the twins of the estimate (its images under the landmark
+  // map's symmetries, landmark_symmetry.h) are kept as hypotheses beside the filter, and
+  // Max_weight stays below 0.99 until the updates tell them apart (semantic_localizer.h).
   bool ambiguity_guard = false;
-  // Share of the particles seeded at each missing twin, and the twin's laser+semantic
-  // log-likelihood deficit (per update) below which it counts as indistinguishable.
+  // A twin is told apart when the updates have made it this much less likely than the
+  // estimate (log odds; 6.9: 1000 to 1, so that three twins left at that level hold the
+  // estimate's posterior above 0.99), and takes the belief when it is this much likelier
+  // (log 20: it explains the updates twenty times better).
   // twin_separation_m: how far from the estimate a twin must be (beyond one cluster).
-  double twin_share = 0.05;
-  double twin_max_log_deficit = 2.0;
+  double twin_told_apart_log_ratio = 6.9;
+  double twin_switch_log_ratio = 3.0;
   double twin_separation_m = 1.5;
 };
 

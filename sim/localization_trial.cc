@@ -67,7 +67,8 @@ TrialResult LocalizationTrial::Run() {
     if (!filter.Update(sim.OdometryNow(), sim.LastScan())) continue;
     ConvergenceSample s;
     s.sim_time_s = sim.TimeS();
-    s.max_weight = filter.max_weight();
+    // With the twin guard (f) the estimate's posterior among its twins counts as well.
+    s.max_weight = localizer_ ? localizer_->ReportedMaxWeight(filter) : filter.max_weight();
     s.spread_m = PositionSpread(filter.best_cluster());
     s.estimate = filter.estimate();
     s.truth = sim.TruePose();

@@ -1,0 +1,189 @@
+// Honesty under ambiguity (issue 6, switch f): the landmark map's rigid self-similarities
+// (localization/landmark_symmetry.h) and the twin guard of semantic+ that keeps them as
+// hypotheses beside the filter (localization/semantic_localizer.h).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "localization/amcl_map.h"
+#include "localization/amcl_params.h"
+#include "localization/landmark_map.h"
+#include "localization/landmark_symmetry.h"
+#include "localization/semantic_localizer.h"
+#include "localization/semantic_params.h"
+#include "sim/experiment.h"
+#include "sim/lidar.h"
+#include "sim/localization_trial.h"
+#include "sim/rgbd_camera.h"
+#include "sim/semantic_map_builder.h"
+#include "worlds/generator.h"
+#include "worlds/random.h"
+
+namespace semloc {
+namespace {
+
+// One room's furniture in its own frame: a table between two chairs, a sofa against the
+// back wall and a cabinet on the side wall.
+struct Piece {
+  ObjectClass cls;
+  Vec2 at;
+};
+std::vector<Piece> RoomFurniture() {
+  return {{ObjectClass::kTable, {3.0, 3.0}},
+          {ObjectClass::kChair, {3.0, 2.2}},
+          {ObjectClass::kChair, {3.0, 3.8}},
+          {ObjectClass::kSofa, {2.0, 5.4}},
+          {ObjectClass::kCabinet, {0.4, 3.2}}};
+}
+
+// The paper's building: two rooms side by side, and the two across the corridor turned by
+// pi. Room frames as poses of the map.
+std::vector<Pose2> RoomFrames() {
+  return {{0.0, 0.0, 0.0}, {6.0, 0.0, 0.0}, {6.0, 14.0, M_PI}, {12.0, 14.0, M_PI}};
+}
+
+// The rooms' landmarks with centroid errors of a built map (sigma noise_m, seeded); `vary`
+// moves the sofa and swaps the cabinet's class from room to room.
+LandmarkMap Building(double noise_m, bool vary, uint64_t seed) {
+  Rng rng(seed, 0x7e1);
+  LandmarkMap map;
+  const std::vector<Pose2> frames = RoomFrames();
+  const ObjectClass solid[] = {ObjectClass::kCabinet, ObjectClass::kWardrobe, ObjectClass::kTv,
+                               ObjectClass::kPlant};
+  for (size_t r = 0; r < frames.size(); ++r) {
+    for (Piece p : RoomFurniture()) {
+      if (vary && p.cls == ObjectClass::kSofa) p.at.x += 0.9 * static_cast<double>(r);
+      if (vary && p.cls == ObjectClass::kCabinet) p.cls = solid[r];
+      Landmark l;
+      l.id = -1;
+      l.cls = p.cls;
+      const Vec2 c = frames[r].Transform(p.at);
+      l.centroid = {c.x + rng.Normal(0.0, noise_m), c.y + rng.Normal(0.0, noise_m)};
+      l.length_m = l.width_m = 0.6;
+      map.Add(l);
+    }
+  }
+  return map;
+}
+
+TEST(LandmarkSymmetry, InversePoseUndoesTheTransform) {
+  const Pose2 t{3.0, -2.0, 2.5}, p{1.0, 4.0, -0.7};
+  const Pose2 back = InversePose(t).Compose(t.Compose(p));
+  EXPECT_NEAR(back.x, p.x, 1e-12);
+  EXPECT_NEAR(back.y, p.y, 1e-12);
+  EXPECT_NEAR(NormalizeAngle(back.yaw_rad - p.yaw_rad), 0.0, 1e-12);
+}
+
+TEST(LandmarkSymmetry, FindsEveryCopyOfARoomInABuildingOfIdenticalRooms) {
+  const std::vector<Pose2> frames = RoomFrames();
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    const LandmarkSymmetries sym(Building(0.08, false, seed));
+    for (size_t from = 0; from < frames.size(); ++from) {
+      const Pose2 x = frames[from].Compose({2.5, 2.5, 0.3});  // a pose inside room `from`
+      for (size_t to = 0; to < frames.size(); ++to) {
+        if (to == from) continue;
+        // The analytic twin: x carried from room `from` into room `to`.
+        const Pose2 truth = frames[to].Compose(InversePose(frames[from]).Compose(x));
+        double best_m = 1e9, best_rad = 1e9;
+        for (const Pose2& found : sym.transforms()) {
+          const std::optional<Pose2> t = sym.FitAt(found, x.Position());
+          if (!t) continue;
+          const Pose2 twin = t->Compose(x);
+          if (PositionError(twin, truth) < best_m) {
+            best_m = PositionError(twin, truth);
+            best_rad = YawError(twin, truth);
+          }
+        }
+        // Within the guard's refinement window (semantic_localizer.cc: +-0.3 m, +-0.12 rad).
+        EXPECT_LT(best_m, 0.3) << "seed " << seed << ", room " << from << " -> " << to;
+        EXPECT_LT(best_rad, 0.12) << "seed " << seed << ", room " << from << " -> " << to;
+      }
+      // And nothing else: every transform that holds at x puts it in a copy of its room.
+      for (const Pose2& found : sym.transforms()) {
+        const std::optional<Pose2> t = sym.FitAt(found, x.Position());
+        if (!t) continue;
+        double nearest = PositionError(t->Compose(x), x);
+        for (size_t to = 0; to < frames.size(); ++to) {
+          const Pose2 copy = frames[to].Compose(InversePose(frames[from]).Compose(x));
+          nearest = std::min(nearest, PositionError(t->Compose(x), copy));
+        }
+        EXPECT_LT(nearest, 0.3) << "seed " << seed << ": a twin in no copy of room " << from;
+      }
+    }
+  }
+}
+
+TEST(LandmarkSymmetry, RoomsThatDifferHaveNoTwin) {
+  const LandmarkSymmetries sym(Building(0.08, true, 3));
+  for (const Pose2& frame : RoomFrames()) {
+    const Pose2 x = frame.Compose({2.5, 2.5, 0.3});
+    for (const Pose2& t : sym.transforms()) {
+      if (PositionError(t.Compose(x), x) < 1.5) continue;  // the room's own symmetries
+      EXPECT_FALSE(sym.HoldsAt(t, x.Position()))
+          << "twin at " << t.Compose(x).x << ", " << t.Compose(x).y;
+    }
+  }
+}
+
+// The paper world with four identical rooms (similarity 1.0): the lidar and the camera see
+// the same in all four (the two across the corridor are turned by pi; the building is its
+// own 180-degree twin but for one corridor end). Plain AMCL converges on a wrong room in
+// most trials (43 of 60 measured, `semloc experiment`); semantic+ with the twin guard must
+// not (1 of 60).
+TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
+  GeneratorParams gp;
+  gp.template_name = "paper";
+  gp.seed = 1;
+  gp.similarity = 1.0;
+  const World world = GenerateWorld(gp);
+  // The map as `semloc map build` makes it (scan-matched poses): on a raster of the world the
+  // four copies are exact and AMCL stays multimodal by itself; on a built map their small
+  // differences break the tie at random, which is the trap.
+  SemanticMapBuildParams mp;
+  mp.seed = 1;
+  SemanticMapBuildResult built = BuildSemanticMap(world, mp);
+  const auto map = MakeAmclMap(std::move(built.grid), 2.0);
+  const auto landmarks = std::make_shared<const LandmarkMap>(std::move(built.landmarks));
+  SimulationParams sp;
+  sp.lidar = LidarParamsFor(sp.robot);
+  RgbdCameraParams cam = RgbdCameraParamsFor(sp.robot);
+  cam.intrinsics = CameraPreset("d435_320x240");
+  // The paper reproduction's baseline: ROBOTIS's ROS 1 amcl.launch for the TurtleBot3.
+  AmclParams ap =
+      LoadAmclParams(std::string(SEMLOC_SOURCE_DIR) + "/params/turtlebot3_ros1_amcl.yaml");
+  ap.max_particles = 2000;
+  AmclParams plus = ap;  // semantic recovery (e) runs on Augmented MCL's rates
+  plus.recovery_alpha_slow = 0.001;
+  plus.recovery_alpha_fast = 0.1;
+  TrialParams tp;
+  tp.max_iterations = 200;
+
+  const int kTrials = 10;
+  int amcl_wrong = 0, plus_wrong = 0, plus_twins = 0;
+  for (int i = 0; i < kTrials; ++i) {
+    const uint64_t seed = TrialSeed(1, i);
+    const Pose2 start = TrialStartPose(world, sp, seed, i);
+    LocalizationTrial amcl(world, map, sp, ap, start, seed, tp);
+    const TrialResult a = amcl.Run();
+    if (a.summary.converged && !a.summary.success) ++amcl_wrong;
+
+    LocalizationTrial t(world, map, sp, plus, start, seed, tp);
+    auto localizer =
+        std::make_shared<SemanticLocalizer>(landmarks, map, SemanticPlusParams(), seed ^ 0x5e4a);
+    t.SetSemanticLocalizer(localizer, cam);
+    const TrialResult r = t.Run();
+    if (r.summary.converged && !r.summary.success) ++plus_wrong;
+    plus_twins += localizer->stats().twins_found;
+  }
+  EXPECT_GE(amcl_wrong, 3) << "the identical rooms must fool plain AMCL";
+  EXPECT_GT(plus_twins, 2 * kTrials) << "most trials must open the three twins of a room";
+  EXPECT_LE(plus_wrong, 1);
+}
+
+}  // namespace
+}  // namespace semloc
