@@ -122,6 +122,12 @@ double SemanticLocalizer::ReportedMaxWeight(const Amcl& filter) const {
   return filter.max_weight() / odds;
 }
 
+std::vector<Pose2> SemanticLocalizer::TwinPoses(const Pose2& estimate) const {
+  std::vector<Pose2> out;
+  for (const TwinHypothesis& t : twins_) out.push_back(t.transform.Compose(estimate));
+  return out;
+}
+
 bool SemanticLocalizer::Covered(const std::vector<Pose2>& list, const Pose2& t,
                                 const Pose2& estimate) const {
   const Pose2 twin = t.Compose(estimate);

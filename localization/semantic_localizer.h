@@ -79,6 +79,8 @@ class SemanticLocalizer {
   // Max_weight of `filter` times the estimate's posterior among its open twins (f); the
   // filter's own Max_weight when no twin is open.
   double ReportedMaxWeight(const Amcl& filter) const;
+  // (f) the twins of `estimate` not yet told apart.
+  std::vector<Pose2> TwinPoses(const Pose2& estimate) const;
 
   bool NeedsFramesEveryUpdate() const;
   const SemanticParams& params() const { return params_; }

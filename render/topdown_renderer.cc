@@ -400,6 +400,17 @@ void TopDownRenderer::DrawOverlay(const TopDownScene& s, const TopDownView& v, c
     cv::line(img, c, head, Bgr(st.truth), 2, cv::LINE_AA);
   }
 
+  // The twins of the estimate: a thin ring and the heading in the estimate's colour.
+  for (const Pose2& t : s.twins) {
+    const cv::Point2d c = v.ToPixel(t.Position());
+    const double len = std::max(14.0, 0.6 * v.ppm);
+    const cv::Point2d tip(c.x + len * std::cos(t.yaw_rad), c.y - len * std::sin(t.yaw_rad));
+    const int radius = static_cast<int>(std::lround(std::max(6.0, 0.3 * v.ppm)));
+    cv::circle(img, ToCv(c), radius, {255, 255, 255}, 3, cv::LINE_AA);
+    cv::circle(img, ToCv(c), radius, Bgr(st.estimate), 1, cv::LINE_AA);
+    cv::arrowedLine(img, ToCv(c), ToCv(tip), Bgr(st.estimate), 1, cv::LINE_AA, 0, 0.35);
+  }
+
   // The estimate: the heaviest cluster's mean and its 2-sigma ellipse (xy block).
   if (s.estimate) {
     const cv::Point2d c = v.ToPixel(s.estimate->Position());

@@ -54,8 +54,10 @@ struct TopDownScene {
   std::optional<Pose2> truth;
   std::optional<Pose2> estimate;
   Eigen::Matrix3d estimate_covariance = Eigen::Matrix3d::Zero();  // (x, y, yaw)
-  std::span<const Vec2> scan_endpoints;                           // world frame
-  const RgbdFrame* camera = nullptr;  // optional inset (rgb, instance_ids, detections)
+  // Places the estimate cannot yet be told from (semantic+'s twins): a ring and an arrow.
+  std::vector<Pose2> twins;
+  std::span<const Vec2> scan_endpoints;  // world frame
+  const RgbdFrame* camera = nullptr;     // optional inset (rgb, instance_ids, detections)
   TopDownHud hud;
 };
 

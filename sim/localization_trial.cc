@@ -59,7 +59,15 @@ TrialResult LocalizationTrial::Run() {
     filter.InitializeGlobal();
   }
   const RgbdFrame* camera_frame = localizer_ ? &frame : nullptr;
-  if (observer_) observer_({0, sim.TimeS(), &filter, &sim, camera_frame});
+  if (observer_) {
+    observer_({0,
+               sim.TimeS(),
+               &filter,
+               &sim,
+               camera_frame,
+               std::numeric_limits<double>::quiet_NaN(),
+               {}});
+  }
   ConvergenceTracker tracker(0.0);
   int after = 0;
   while (sim.TimeS() < params_.max_sim_time_s) {
@@ -75,7 +83,10 @@ TrialResult LocalizationTrial::Run() {
     s.particle_count = static_cast<int>(filter.particle_count());
     tracker.Add(s);
     const int iteration = tracker.Summary().iterations;
-    if (observer_) observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame});
+    if (observer_) {
+      observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame, s.max_weight,
+                 localizer_ ? localizer_->TwinPoses(filter.estimate()) : std::vector<Pose2>{}});
+    }
     // After the report of this update: twins seeded now are judged by the next laser update.
     if (localizer_) localizer_->AfterUpdate(filter);
     if (tracker.converged() && ++after > params_.updates_after_convergence) break;

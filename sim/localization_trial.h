@@ -7,6 +7,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,8 +25,8 @@
 namespace semloc {
 
 struct TrialParams {
-  int max_iterations = 300;         // filter updates (the paper's slowest AMCL run took 163)
-  double max_sim_time_s = 300.0;    // simulated seconds
+  int max_iterations = 300;            // filter updates (the paper's slowest AMCL run took 163)
+  double max_sim_time_s = 300.0;       // simulated seconds
   int updates_after_convergence = 10;  // the estimate must hold this long to count
   double wander_cruise_v_mps = 0.2;
 };
@@ -38,6 +39,11 @@ struct TrialFrame {
   const Amcl* filter = nullptr;
   const Simulation* sim = nullptr;
   const RgbdFrame* camera = nullptr;  // the latest camera frame (semantic methods), else null
+  // Max_weight as convergence reads it (with semantic+'s twin guard, scaled by the estimate's
+  // posterior among its twins); NaN before the first update. And the twins not yet told
+  // apart (semantic+, switch f).
+  double max_weight = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Pose2> twins;
 };
 
 struct TrialResult {

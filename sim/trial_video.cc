@@ -66,6 +66,12 @@ TopDownScene MakeTopDownScene(const TrialFrame& f, const OccupancyGrid& grid,
       s.hud.max_weight = best.weight;
     }
   }
+  if (std::isfinite(f.max_weight)) s.hud.max_weight = f.max_weight;
+  s.twins = f.twins;
+  if (!f.twins.empty()) {
+    s.hud.status = std::to_string(f.twins.size()) + (f.twins.size() == 1 ? " twin" : " twins") +
+                   " not told apart";
+  }
   if (f.sim) {
     s.truth = f.sim->TruePose();
     ScanEndpointsWorld(*f.sim, scan_buffer);
@@ -99,7 +105,7 @@ void TrialRecorder::Record(const TrialFrame& frame) {
       !options_.snapshot_dir.empty() && Listed(options_.snapshot_iterations, frame.iteration);
   if (!video_ && !snapshot) return;
   const TopDownScene scene = MakeTopDownScene(frame, grid_, landmarks_, method_, &scan_,
-                                                frame.camera ? frame.camera : camera_);
+                                              frame.camera ? frame.camera : camera_);
   const cv::Mat& image = renderer_.Render(scene);
   if (video_) video_->Write(image);
   if (snapshot) {
@@ -134,9 +140,8 @@ SideBySideRecorder::SideBySideRecorder(const OccupancyGrid& grid, const Landmark
 SideBySideRecorder::~SideBySideRecorder() = default;
 
 void SideBySideRecorder::RecordLeft(const TrialFrame& frame) {
-  const TopDownScene scene =
-      MakeTopDownScene(frame, grid_, landmarks_, left_method_, &scan_,
-                       frame.camera ? frame.camera : camera_);
+  const TopDownScene scene = MakeTopDownScene(frame, grid_, landmarks_, left_method_, &scan_,
+                                              frame.camera ? frame.camera : camera_);
   const cv::Mat& panel = renderer_.Render(scene);
   std::vector<uchar> png;
   cv::imencode(".png", panel, png, {cv::IMWRITE_PNG_COMPRESSION, 1});
@@ -157,9 +162,8 @@ void SideBySideRecorder::Emit(const cv::Mat& left, const cv::Mat& right, int ite
 
 void SideBySideRecorder::RecordRight(const TrialFrame& frame) {
   if (last_left_.empty()) throw std::logic_error("SideBySideRecorder: no left trial recorded");
-  const TopDownScene scene =
-      MakeTopDownScene(frame, grid_, landmarks_, right_method_, &scan_,
-                       frame.camera ? frame.camera : camera_);
+  const TopDownScene scene = MakeTopDownScene(frame, grid_, landmarks_, right_method_, &scan_,
+                                              frame.camera ? frame.camera : camera_);
   renderer_.Render(scene).copyTo(last_right_);
   cv::Mat left = last_left_;
   int iteration = frame.iteration;
