@@ -67,6 +67,9 @@ void CheckScanMatcherParams(const ScanMatcherParams& p, const std::string& sourc
   if (!(p.surface_flatness >= 0.0 && p.surface_flatness <= 1.0)) {
     fail("surface_flatness", "must lie in [0, 1]");
   }
+  if (!(std::isfinite(p.unobserved_reach_m) && p.unobserved_reach_m >= 0.0)) {
+    fail("unobserved_reach_m", "must be a finite distance >= 0");
+  }
 }
 
 ScanMatcher::ScanMatcher(const ScanMatcherParams& params) : params_(params) {}
@@ -231,24 +234,28 @@ double ScanMatcher::SurfaceDistance2(size_t k, double wx, double wy, bool observ
                                      double* hy) const {
   const Surface& sf = surfaces_[k];
   const Vec2& p = obstacles_[k];
+  const double reach = params_.unobserved_reach_m;
   if (!sf.line) {
     // An isolated point, a corner or the end of a thin object: the distance to the point, in
-    // observed cells only.
-    if (!observed) return std::numeric_limits<double>::infinity();
+    // observed cells, or within unobserved_reach_m of the point (its own range noise, half
+    // of which lies behind it, where no beam has been).
+    const double e2 = (wx - p.x) * (wx - p.x) + (wy - p.y) * (wy - p.y);
+    if (!observed && e2 > reach * reach) return std::numeric_limits<double>::infinity();
     if (hx != nullptr) {
       *hx = wx - p.x;
       *hy = wy - p.y;
     }
-    return (wx - p.x) * (wx - p.x) + (wy - p.y) * (wy - p.y);
+    return e2;
   }
   // A surface: the distance along the normal to the local line fit, flat along the surface
-  // for surface_half_length_m either side of the point and Euclidean beyond. Beyond it in
-  // never-observed space (a new stretch of wall past the mapped part) nothing is matched.
+  // for surface_half_length_m either side of the point and Euclidean beyond. Beyond it by
+  // more than unobserved_reach_m in never-observed space (a new stretch of wall past the
+  // mapped part) nothing is matched.
   const Vec2 t{-sf.normal.y, sf.normal.x};
   const double dn = (wx - sf.centre.x) * sf.normal.x + (wy - sf.centre.y) * sf.normal.y;
   const double dt = (wx - p.x) * t.x + (wy - p.y) * t.y;
   const double excess = std::max(0.0, std::abs(dt) - params_.surface_half_length_m);
-  if (excess > 0.0 && !observed) return std::numeric_limits<double>::infinity();
+  if (excess > reach && !observed) return std::numeric_limits<double>::infinity();
   if (hx != nullptr) {
     const double e = dt < 0.0 ? -excess : excess;
     *hx = dn * sf.normal.x + e * t.x;

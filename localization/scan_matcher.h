@@ -8,10 +8,23 @@
 // Censi's PL-ICP, 2008), and d is the distance along that line's normal for end points beside
 // the point, Euclidean past surface_half_length_m along the line, and Euclidean to the point
 // itself where the neighbourhood is not a line (corners, legs). End points in cells the map
-// has never observed score only beside a mapped surface: a new stretch of wall seen at the
-// edge of the range would otherwise be drawn to the end of the part already mapped, dragging
-// the pose back along a corridor at every scan; an end point that falls between two hits of
-// a far wall, in a cell no beam reached, still scores.
+// has never observed score only beside a mapped surface or within unobserved_reach_m of the
+// mapped points: a new stretch of wall seen at the edge of the range would otherwise be drawn
+// to the end of the part already mapped, dragging the pose back along a corridor at every
+// scan; an end point that falls between two hits of a far wall, in a cell no beam reached,
+// still scores.
+//
+// (The reach was once 0: an end point in a never-observed cell scored only beside a surface.
+// But the range noise puts half the end points of a beam that hits a corner, a leg or a
+// surface's end behind it, and the cells right behind an obstacle are the ones no beam
+// reaches: those end points scored nothing, the ones in front scored, so every such obstacle
+// pushed the scan towards the sensor by a fraction of the noise. Over a room these pushes do
+// not cancel: scans with the LDS-01's noise matched from the true pose against a noise-free
+// map of the 40-room hotel were off by -3.8e-4 to -4.2e-4 rad at its 40 turning viewpoints
+// (4.8e-5 with the reach), the same whether the robot turned either way or stood still; as a sum
+// over the matches of the tour, the slow yaw drift of the scan-matched maps. The map's own noise
+// still puts its surfaces about 3 mm behind the walls, since the noise spilling into the
+// cell in front of a wall is cleared by the next beams and that behind it is not.)
 //
 // (The field was once the distance to the nearest occupied cell centre, scored only in
 // observed cells. Both made the rotation snap: the nearest-point field rises and falls along
@@ -118,11 +131,19 @@ struct ScanMatcherParams {
   // Chosen: surface_half_length_m 0.05 m and surface_radius_m 0.25 m gave worse maps of the
   // paper world (0.942 and 0.907 occupied F1 against 0.983).
   double surface_flatness = 0.1;
+  // How far from a mapped point, or past a surface's end, an end point in a never-observed
+  // cell still scores: 2.5 sigma of the LDS-01's 0.01 m range noise (half a 5 cm cell), the
+  // noise of the beams that hit the point, not a new surface. (0 pushed every scan towards
+  // the sensor, see the header comment. Measured on three tours of a 40-room hotel: 0.025 m
+  // gave occupied F1 0.925, 0.831 and 0.929 against 0.618, 0.765 and 0.877; 0.035 m gave 0.908
+  // on the first, 0.05 m for the points alone 0.737; another 40-room hotel 0.731 against 0.750, a
+  // 30-room one 0.933 against 0.806.)
+  double unobserved_reach_m = 0.025;
 };
 
 // Throws InputError naming `source` and the field for windows or sigmas that are not finite
 // and positive, a block size outside 1..64, a threshold outside (0, 1), a stride < 1,
-// negative weights or iterations.
+// negative weights, iterations or reach.
 void CheckScanMatcherParams(const ScanMatcherParams& params, const std::string& source);
 
 struct ScanMatchResult {

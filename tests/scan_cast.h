@@ -16,8 +16,10 @@ struct Segment {
   Vec2 a, b;
 };
 
-// An LDS-01-like scan of the segments (360 beams, 0.12-3.5 m, 5 mm noise) from `base`.
-inline LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& base, Rng& rng) {
+// An LDS-01-like scan of the segments (360 beams, 0.12-3.5 m, Gaussian range noise of
+// sigma_m, 5 mm unless given; 0: exact ranges, no draw) from `base`.
+inline LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& base, Rng& rng,
+                          double sigma_m = 0.005) {
   LaserScan scan;
   scan.angle_increment_rad = 2.0 * M_PI / 360.0;
   scan.range_min_m = 0.12;
@@ -36,7 +38,7 @@ inline LaserScan CastScan(const std::vector<Segment>& segments, const Pose2& bas
       const double t = w.Cross(e) / den, u = w.Cross(dir) / den;
       if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
     }
-    const double r = best + rng.Normal(0.0, 0.005);
+    const double r = sigma_m > 0.0 ? best + rng.Normal(0.0, sigma_m) : best;
     scan.ranges_m.push_back(r < scan.range_max_m ? static_cast<float>(r)
                                                  : std::numeric_limits<float>::infinity());
   }

@@ -8,6 +8,8 @@
 //    after the physics step, as is the odometry reading);
 //  - the decisive experiment: the robot spinning in place many turns in a room, scan-matched
 //    with perfect odometry and with the drifting wheel odometry; the yaw must not drift.
+// The drift's cause was the matcher's handling of range noise next to obstacles whose
+// surroundings no beam has reached, not the turning: tests/scan_matcher_noise_test.cc.
 #include <gtest/gtest.h>
 
 #include <algorithm>
