@@ -6,11 +6,6 @@
 
 namespace semloc {
 
-Pose2 InversePose(const Pose2& t) {
-  const double c = std::cos(t.yaw_rad), s = std::sin(t.yaw_rad);
-  return {-(c * t.x + s * t.y), -(-s * t.x + c * t.y), NormalizeAngle(-t.yaw_rad)};
-}
-
 namespace {
 
 double Distance(const Vec2& a, const Vec2& b) { return std::hypot(a.x - b.x, a.y - b.y); }

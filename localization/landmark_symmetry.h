@@ -76,7 +76,4 @@ class LandmarkSymmetries {
   std::vector<std::vector<size_t>> buckets_;
 };
 
-// The inverse of a rigid transform: InversePose(t).Compose(t) is the identity.
-Pose2 InversePose(const Pose2& t);
-
 }  // namespace semloc

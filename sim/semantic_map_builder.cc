@@ -57,6 +57,28 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
     std::vector<SemanticObservation> observations;
   };
   std::vector<PendingFrame> pending;
+  // With the back end, every frame is also kept with its pose relative to the newest
+  // trajectory node, so that the landmarks can be fused again from the optimised poses (as
+  // the grid is rebuilt): a landmark seen on the way out and on the way back would otherwise
+  // keep both front-end poses of the moment, half a corridor's drift apart.
+  struct AnchoredFrame {
+    size_t node;     // index into mapping.Trajectory(), or kNoNode: pose is absolute
+    Pose2 relative;  // the frame's pose in that node's frame
+    std::vector<SemanticObservation> observations;
+  };
+  constexpr size_t kNoNode = static_cast<size_t>(-1);
+  std::vector<AnchoredFrame> anchored;
+  auto integrate_scan_matched = [&](const std::vector<SemanticObservation>& observations,
+                                    const Pose2& pose) {
+    semantic.Integrate(observations, pose);
+    if (!back_end) return;
+    const std::vector<MappedScan>& t = mapping.Trajectory();
+    if (t.empty()) {
+      anchored.push_back({kNoNode, pose, observations});
+    } else {
+      anchored.push_back({t.size() - 1, InversePose(t.back().pose).Compose(pose), observations});
+    }
+  };
   double prev_scan_s = 0.0;
   Pose2 prev_scan_pose = start;
   bool have_scan = false;
@@ -80,7 +102,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
           const double frac = have_scan && span > 0.0
                                   ? std::clamp((f.stamp_s - prev_scan_s) / span, 0.0, 1.0)
                                   : 1.0;
-          semantic.Integrate(f.observations, interpolate(prev_scan_pose, now_pose, frac));
+          integrate_scan_matched(f.observations, interpolate(prev_scan_pose, now_pose, frac));
         }
         pending.clear();
         prev_scan_s = now_s;
@@ -97,7 +119,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
       if (p.poses == MappingPoses::kGroundTruth) {
         semantic.Integrate(observations, sim.TruePose());
       } else if (have_scan && sim.TimeS() <= prev_scan_s + 1e-9) {
-        semantic.Integrate(observations, prev_scan_pose);  // taken with the scan
+        integrate_scan_matched(observations, prev_scan_pose);  // taken with the scan
       } else {
         pending.push_back({sim.TimeS(), std::move(observations)});
       }
@@ -113,6 +135,13 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
         OptimizeTrajectory(mapping.Trajectory(), mapping.Scans(), p.pose_graph, mp.mapper);
     mapping.SetPoses(g.poses);
     r.loop_closures = g.closures;
+    SemanticMapper refused(p.semantic);
+    const std::vector<MappedScan>& t = mapping.Trajectory();
+    for (const AnchoredFrame& f : anchored) {
+      refused.Integrate(f.observations,
+                        f.node == kNoNode ? f.relative : t[f.node].pose.Compose(f.relative));
+    }
+    semantic = std::move(refused);
     r.pose_graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
   }
   RasterizeOptions ro;

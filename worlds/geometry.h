@@ -43,6 +43,12 @@ struct Pose2 {
 
 inline double NormalizeAngle(double a) { return Pose2::NormalizeAngle(a); }
 
+// The inverse of a rigid transform: InversePose(t).Compose(t) is the identity.
+inline Pose2 InversePose(const Pose2& t) {
+  const double c = std::cos(t.yaw_rad), s = std::sin(t.yaw_rad);
+  return {-(c * t.x + s * t.y), -(-s * t.x + c * t.y), NormalizeAngle(-t.yaw_rad)};
+}
+
 struct Aabb {
   Vec2 min{1e300, 1e300};
   Vec2 max{-1e300, -1e300};
