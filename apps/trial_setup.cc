@@ -62,6 +62,9 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
       }
       landmarks_ = ReadLandmarks(options_.map_dir);
     }
+    if (p.ambiguity_guard && !symmetries_) {
+      symmetries_ = std::make_shared<const LandmarkSymmetries>(*landmarks_);
+    }
   }
   camera_ = RgbdCameraParamsFor(sim_params_.robot);
   try {
@@ -145,7 +148,8 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   if (observer) t.SetObserver(observer);
   std::shared_ptr<SemanticLocalizer> localizer;
   if (const SemanticParams* s = MethodSemanticParams(method)) {
-    localizer = std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a);
+    localizer =
+        std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a, symmetries_);
     t.SetSemanticLocalizer(localizer, camera_);
   }
   const TrialResult r = t.Run();

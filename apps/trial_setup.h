@@ -14,6 +14,7 @@
 #include "localization/amcl_map.h"
 #include "localization/amcl_params.h"
 #include "localization/landmark_map.h"
+#include "localization/landmark_symmetry.h"
 #include "localization/semantic_localizer.h"
 #include "localization/semantic_params.h"
 #include "localization/trial_record.h"
@@ -69,6 +70,8 @@ class TrialSetup {
   std::shared_ptr<const AmclMap> map_;
   std::shared_ptr<const LandmarkMap> landmarks_;
   std::map<std::string, SemanticParams> semantic_;  // per semantic method
+  // The landmark map's symmetries, once for all trials (when a method runs the twin guard).
+  std::shared_ptr<const LandmarkSymmetries> symmetries_;
   RgbdCameraParams camera_;
   SimulationParams sim_params_;
 };

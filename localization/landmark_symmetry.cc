@@ -42,25 +42,7 @@ LandmarkSymmetries::LandmarkSymmetries(const LandmarkMap& landmarks,
     : params_(params), all_(landmarks.All()) {
   const size_t n = all_.size();
   if (n == 0) return;
-  bucket_m_ = std::max(params_.verify_radius_m, params_.match_tolerance_m);
-  double max_x = all_[0].centroid.x, max_y = all_[0].centroid.y;
-  min_x_ = max_x;
-  min_y_ = max_y;
-  for (const Landmark& l : all_) {
-    min_x_ = std::min(min_x_, l.centroid.x);
-    min_y_ = std::min(min_y_, l.centroid.y);
-    max_x = std::max(max_x, l.centroid.x);
-    max_y = std::max(max_y, l.centroid.y);
-  }
-  cols_ = static_cast<int>((max_x - min_x_) / bucket_m_) + 1;
-  rows_ = static_cast<int>((max_y - min_y_) / bucket_m_) + 1;
-  buckets_.assign(static_cast<size_t>(cols_) * static_cast<size_t>(rows_), {});
-  for (size_t i = 0; i < n; ++i) {
-    const int cx = static_cast<int>((all_[i].centroid.x - min_x_) / bucket_m_);
-    const int cy = static_cast<int>((all_[i].centroid.y - min_y_) / bucket_m_);
-    buckets_[static_cast<size_t>(cy) * static_cast<size_t>(cols_) + static_cast<size_t>(cx)]
-        .push_back(i);
-  }
+  buckets_ = LandmarkBuckets(all_, std::max(params_.verify_radius_m, params_.match_tolerance_m));
   // Neighbours at proposal distance, per landmark.
   std::vector<std::vector<size_t>> near(n);
   for (size_t i = 0; i < n; ++i) {
@@ -110,35 +92,23 @@ bool LandmarkSymmetries::Known(const Pose2& t, const Vec2& anchor) const {
   return false;
 }
 
-void LandmarkSymmetries::Near(const Vec2& p, std::vector<size_t>* out) const {
-  out->clear();
-  const int cx = static_cast<int>(std::floor((p.x - min_x_) / bucket_m_));
-  const int cy = static_cast<int>(std::floor((p.y - min_y_) / bucket_m_));
-  for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y) {
-    for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x) {
-      const auto& b =
-          buckets_[static_cast<size_t>(y) * static_cast<size_t>(cols_) + static_cast<size_t>(x)];
-      out->insert(out->end(), b.begin(), b.end());
-    }
-  }
-}
-
 void LandmarkSymmetries::CountMatched(const Pose2& t, const Vec2& p, int* matched, int* total,
                                       std::vector<std::pair<Vec2, Vec2>>* pairs) const {
   *matched = 0;
   *total = 0;
-  std::vector<size_t> around, candidates;
-  Near(p, &around);
-  for (const size_t i : around) {
-    const Landmark& l = all_[i];
+  // Per-thread scratch: the guard calls this for every symmetry at every filter update.
+  thread_local std::vector<int> around, candidates;
+  buckets_.Near(p, &around);
+  for (const int i : around) {
+    const Landmark& l = all_[static_cast<size_t>(i)];
     if (Distance(l.centroid, p) > params_.verify_radius_m) continue;
     ++*total;
     const Vec2 image = t.Transform(l.centroid);
     const Landmark* best = nullptr;
     double best_d = params_.match_tolerance_m;
-    Near(image, &candidates);
-    for (const size_t j : candidates) {
-      const Landmark& m = all_[j];
+    buckets_.Near(image, &candidates);
+    for (const int j : candidates) {
+      const Landmark& m = all_[static_cast<size_t>(j)];
       if (m.cls != l.cls) continue;
       const double d = Distance(m.centroid, image);
       if (d <= best_d) {

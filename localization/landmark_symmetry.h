@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "localization/landmark_buckets.h"
 #include "localization/landmark_map.h"
 #include "worlds/geometry.h"
 
@@ -64,16 +65,11 @@ class LandmarkSymmetries {
                     std::vector<std::pair<Vec2, Vec2>>* pairs) const;
   bool Accepts(int matched, int total) const;
   bool Known(const Pose2& t, const Vec2& anchor) const;
-  // Indices of the landmarks in the 3 x 3 buckets around p (buckets of verify_radius_m).
-  void Near(const Vec2& p, std::vector<size_t>* out) const;
 
   LandmarkSymmetryParams params_;
   std::vector<Landmark> all_;
   std::vector<Pose2> transforms_;
-  double bucket_m_ = 1.0;
-  double min_x_ = 0.0, min_y_ = 0.0;
-  int cols_ = 0, rows_ = 0;
-  std::vector<std::vector<size_t>> buckets_;
+  LandmarkBuckets buckets_;  // of max(verify_radius_m, match_tolerance_m)
 };
 
 }  // namespace semloc

@@ -24,14 +24,16 @@ constexpr size_t kMaxTwins = 64;
 
 SemanticLocalizer::SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmarks,
                                      std::shared_ptr<const AmclMap> map,
-                                     const SemanticParams& params, uint64_t seed)
+                                     const SemanticParams& params, uint64_t seed,
+                                     std::shared_ptr<const LandmarkSymmetries> symmetries)
     : map_(map),
       params_(params),
       proposal_(std::move(landmarks), std::move(map), params),
       rng_(seed, 0x5e3a) {
-  if (params_.ambiguity_guard) {
-    symmetries_ = std::make_unique<LandmarkSymmetries>(proposal_.model().landmarks());
-  }
+  if (!params_.ambiguity_guard) return;
+  symmetries_ = symmetries
+                    ? std::move(symmetries)
+                    : std::make_shared<const LandmarkSymmetries>(proposal_.model().landmarks());
 }
 
 bool SemanticLocalizer::NeedsFramesEveryUpdate() const {

@@ -62,9 +62,11 @@ struct SemanticLocalizerStats {
 class SemanticLocalizer {
  public:
   // `params` must pass CheckSemanticParams.
+  // `symmetries`: the landmark map's (f), found once per map and shared by every trial on
+  // it; when null and ambiguity_guard is on, found here.
   SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmarks,
-                    std::shared_ptr<const AmclMap> map, const SemanticParams& params,
-                    uint64_t seed);
+                    std::shared_ptr<const AmclMap> map, const SemanticParams& params, uint64_t seed,
+                    std::shared_ptr<const LandmarkSymmetries> symmetries = nullptr);
   SemanticLocalizer(const SemanticLocalizer&) = delete;
   SemanticLocalizer& operator=(const SemanticLocalizer&) = delete;
 
@@ -108,7 +110,7 @@ class SemanticLocalizer {
     Pose2 transform;
     double log_odds = 0.0;
   };
-  std::unique_ptr<LandmarkSymmetries> symmetries_;
+  std::shared_ptr<const LandmarkSymmetries> symmetries_;
   std::vector<TwinHypothesis> twins_;
   std::vector<uint32_t> common_beams_;
   std::vector<Pose2> told_apart_;  // transforms of the closed hypotheses

@@ -18,42 +18,10 @@ SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const Landmar
     : landmarks_(std::move(landmarks)), map_(std::move(map)), params_(params) {
   assert(landmarks_ && map_);
   all_ = landmarks_->All();
-  bucket_m_ = std::max(params_.max_range_m, params_.miss_range_m);
-  if (!all_.empty()) {
-    double max_x = all_.front().centroid.x, max_y = all_.front().centroid.y;
-    min_x_ = max_x;
-    min_y_ = max_y;
-    for (const Landmark& l : all_) {
-      min_x_ = std::min(min_x_, l.centroid.x);
-      min_y_ = std::min(min_y_, l.centroid.y);
-      max_x = std::max(max_x, l.centroid.x);
-      max_y = std::max(max_y, l.centroid.y);
-    }
-    cols_ = static_cast<int>((max_x - min_x_) / bucket_m_) + 1;
-    rows_ = static_cast<int>((max_y - min_y_) / bucket_m_) + 1;
-    buckets_.resize(static_cast<size_t>(cols_) * rows_);
-    for (size_t i = 0; i < all_.size(); ++i) {
-      const int cx = static_cast<int>((all_[i].centroid.x - min_x_) / bucket_m_);
-      const int cy = static_cast<int>((all_[i].centroid.y - min_y_) / bucket_m_);
-      buckets_[static_cast<size_t>(cy) * cols_ + cx].push_back(static_cast<int>(i));
-    }
-  }
+  buckets_ = LandmarkBuckets(all_, std::max(params_.max_range_m, params_.miss_range_m));
   const double c = params_.clutter_weight;
   log_clutter_density_ = std::log(c / (params_.max_range_m * 2.0 * params_.fov_half_rad));
   log_gauss_norm_ = -std::log(2.0 * M_PI * params_.range_sigma_m * params_.bearing_sigma_rad);
-}
-
-void SemanticMeasurementModel::GatherNear(double x, double y, std::vector<int>* out) const {
-  out->clear();
-  if (buckets_.empty()) return;
-  const int cx = static_cast<int>(std::floor((x - min_x_) / bucket_m_));
-  const int cy = static_cast<int>(std::floor((y - min_y_) / bucket_m_));
-  for (int by = std::max(0, cy - 1); by <= std::min(rows_ - 1, cy + 1); ++by) {
-    for (int bx = std::max(0, cx - 1); bx <= std::min(cols_ - 1, cx + 1); ++bx) {
-      const auto& b = buckets_[static_cast<size_t>(by) * cols_ + bx];
-      out->insert(out->end(), b.begin(), b.end());
-    }
-  }
 }
 
 double SemanticMeasurementModel::ExpectedRange(const Landmark& l, double d) const {
@@ -124,7 +92,7 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
 double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObservation> frame,
                                                     const Pose2& x,
                                                     std::vector<int>* near_buffer) const {
-  GatherNear(x.x, x.y, near_buffer);
+  buckets_.Near(x.Position(), near_buffer);
   const std::vector<int>& near = *near_buffer;
   const double sr = params_.range_sigma_m, sb = params_.bearing_sigma_rad;
   const double c = params_.clutter_weight;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "localization/amcl_map.h"
+#include "localization/landmark_buckets.h"
 #include "localization/landmark_map.h"
 #include "localization/particle_set.h"
 #include "localization/semantic_observation.h"
@@ -62,20 +63,14 @@ class SemanticMeasurementModel {
   const LandmarkMap& landmarks() const { return *landmarks_; }
 
  private:
-  // Landmarks near (x, y) (the 3 x 3 buckets around it), into *out.
-  void GatherNear(double x, double y, std::vector<int>* out) const;
   double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x,
                             std::vector<int>* near_buffer) const;
 
   std::shared_ptr<const LandmarkMap> landmarks_;
   std::shared_ptr<const AmclMap> map_;
   SemanticMeasurementParams params_;
-  std::vector<Landmark> all_;  // every landmark, by class then id
-  // Buckets of max_range_m x max_range_m cells over the landmarks' bounds.
-  double bucket_m_ = 4.0;
-  double min_x_ = 0.0, min_y_ = 0.0;
-  int cols_ = 0, rows_ = 0;
-  std::vector<std::vector<int>> buckets_;
+  std::vector<Landmark> all_;         // every landmark, by class then id
+  LandmarkBuckets buckets_;           // of max(max_range_m, miss_range_m)
   double log_clutter_density_ = 0.0;  // log (c / (r_max 2 fov_half))
   double log_gauss_norm_ = 0.0;       // log (1 / (2 pi sigma_r sigma_theta))
 };

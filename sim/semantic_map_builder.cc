@@ -57,10 +57,10 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
     std::vector<SemanticObservation> observations;
   };
   std::vector<PendingFrame> pending;
-  // With the back end, every frame is also kept with its pose relative to the newest
-  // trajectory node, so that the landmarks can be fused again from the optimised poses (as
-  // the grid is rebuilt): a landmark seen on the way out and on the way back would otherwise
-  // keep both front-end poses of the moment, half a corridor's drift apart.
+  // With the back end, every frame is kept with its pose relative to the newest trajectory
+  // node instead, and the landmarks are fused once the poses are optimised (as the grid is
+  // rebuilt): a landmark seen on the way out and on the way back would otherwise keep both
+  // front-end poses of the moment, half a corridor's drift apart.
   struct AnchoredFrame {
     size_t node;     // index into mapping.Trajectory(), or kNoNode: pose is absolute
     Pose2 relative;  // the frame's pose in that node's frame
@@ -68,15 +68,18 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   };
   constexpr size_t kNoNode = static_cast<size_t>(-1);
   std::vector<AnchoredFrame> anchored;
-  auto integrate_scan_matched = [&](const std::vector<SemanticObservation>& observations,
+  auto integrate_scan_matched = [&](std::vector<SemanticObservation> observations,
                                     const Pose2& pose) {
-    semantic.Integrate(observations, pose);
-    if (!back_end) return;
+    if (!back_end) {
+      semantic.Integrate(observations, pose);
+      return;
+    }
     const std::vector<MappedScan>& t = mapping.Trajectory();
     if (t.empty()) {
-      anchored.push_back({kNoNode, pose, observations});
+      anchored.push_back({kNoNode, pose, std::move(observations)});
     } else {
-      anchored.push_back({t.size() - 1, InversePose(t.back().pose).Compose(pose), observations});
+      anchored.push_back(
+          {t.size() - 1, InversePose(t.back().pose).Compose(pose), std::move(observations)});
     }
   };
   double prev_scan_s = 0.0;
@@ -97,12 +100,13 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
         }
         const double now_s = sim.LastScan().stamp_s;
         const Pose2 now_pose = mapping.CurrentPose();
-        for (const PendingFrame& f : pending) {
+        for (PendingFrame& f : pending) {
           const double span = now_s - prev_scan_s;
           const double frac = have_scan && span > 0.0
                                   ? std::clamp((f.stamp_s - prev_scan_s) / span, 0.0, 1.0)
                                   : 1.0;
-          integrate_scan_matched(f.observations, interpolate(prev_scan_pose, now_pose, frac));
+          integrate_scan_matched(std::move(f.observations),
+                                 interpolate(prev_scan_pose, now_pose, frac));
         }
         pending.clear();
         prev_scan_s = now_s;
@@ -119,7 +123,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
       if (p.poses == MappingPoses::kGroundTruth) {
         semantic.Integrate(observations, sim.TruePose());
       } else if (have_scan && sim.TimeS() <= prev_scan_s + 1e-9) {
-        integrate_scan_matched(observations, prev_scan_pose);  // taken with the scan
+        integrate_scan_matched(std::move(observations), prev_scan_pose);  // taken with the scan
       } else {
         pending.push_back({sim.TimeS(), std::move(observations)});
       }
@@ -135,13 +139,11 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
         OptimizeTrajectory(mapping.Trajectory(), mapping.Scans(), p.pose_graph, mp.mapper);
     mapping.SetPoses(g.poses);
     r.loop_closures = g.closures;
-    SemanticMapper refused(p.semantic);
     const std::vector<MappedScan>& t = mapping.Trajectory();
     for (const AnchoredFrame& f : anchored) {
-      refused.Integrate(f.observations,
-                        f.node == kNoNode ? f.relative : t[f.node].pose.Compose(f.relative));
+      semantic.Integrate(f.observations,
+                         f.node == kNoNode ? f.relative : t[f.node].pose.Compose(f.relative));
     }
-    semantic = std::move(refused);
     r.pose_graph_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
   }
   RasterizeOptions ro;
