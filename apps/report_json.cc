@@ -12,12 +12,11 @@ nlohmann::ordered_json TrialReportJson(const TrialResult& r) {
   j["seed"] = r.seed;
   j["converged"] = s.converged;
   j["success"] = s.success;
-  j["converged_iteration"] = s.converged_iteration ? nlohmann::json(*s.converged_iteration)
-                                                   : nlohmann::json(nullptr);
+  j["converged_iteration"] =
+      s.converged_iteration ? nlohmann::json(*s.converged_iteration) : nlohmann::json(nullptr);
   j["iterations"] = s.iterations;
-  j["time_to_convergence_s"] = s.time_to_convergence_s
-                                   ? nlohmann::json(*s.time_to_convergence_s)
-                                   : nlohmann::json(nullptr);
+  j["time_to_convergence_s"] =
+      s.time_to_convergence_s ? nlohmann::json(*s.time_to_convergence_s) : nlohmann::json(nullptr);
   j["sim_time_s"] = s.sim_time_s;
   j["wall_time_s"] = r.wall_time_s;
   j["final_error_m"] = s.final_error_m;
@@ -25,6 +24,8 @@ nlohmann::ordered_json TrialReportJson(const TrialResult& r) {
   j["start"] = {r.start.x, r.start.y, r.start.yaw_rad};
   j["max_weight"] = s.max_weight;
   j["particle_count"] = s.particle_count;
+  j["error_m"] = s.error_m;
+  j["error_yaw"] = s.error_yaw;
   return j;
 }
 

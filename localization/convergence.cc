@@ -27,6 +27,8 @@ void ConvergenceTracker::Add(const ConvergenceSample& s) {
   particle_count_.push_back(s.particle_count);
   final_error_m_ = PositionError(s.estimate, s.truth);
   final_error_yaw_ = YawError(s.estimate, s.truth);
+  error_m_.push_back(final_error_m_);
+  error_yaw_.push_back(final_error_yaw_);
   if (!converged_iteration_ && s.max_weight >= criteria_.max_weight_threshold &&
       s.spread_m <= criteria_.max_spread_m) {
     converged_iteration_ = iterations_;
@@ -47,6 +49,8 @@ ConvergenceSummary ConvergenceTracker::Summary() const {
   r.final_error_yaw = final_error_yaw_;
   r.max_weight = max_weight_;
   r.particle_count = particle_count_;
+  r.error_m = error_m_;
+  r.error_yaw = error_yaw_;
   return r;
 }
 

@@ -61,6 +61,8 @@ struct ConvergenceSummary {
   double final_error_yaw = 0.0;                 // rad, absolute
   std::vector<double> max_weight;               // one per filter update
   std::vector<int> particle_count;              // one per filter update
+  std::vector<double> error_m;                  // estimate's position error, one per update
+  std::vector<double> error_yaw;                // its heading error (rad, absolute), per update
 };
 
 class ConvergenceTracker {
@@ -86,6 +88,7 @@ class ConvergenceTracker {
   double final_error_m_ = 0.0, final_error_yaw_ = 0.0;
   std::vector<double> max_weight_;
   std::vector<int> particle_count_;
+  std::vector<double> error_m_, error_yaw_;
 };
 
 // Position and absolute heading error of an estimate.

@@ -157,6 +157,32 @@ void SemanticLocalizer::OpenTwins(const Pose2& estimate) {
   }
 }
 
+void SemanticLocalizer::OpenRivals(const Amcl& filter, const Pose2& estimate) {
+  if (params_.rival_min_weight <= 0.0) return;
+  const std::vector<ParticleCluster>& clusters = filter.clusters();
+  if (clusters.empty()) return;
+  const double estimate_weight = clusters.front().weight;
+  std::vector<Pose2> open = TwinPoses(estimate);
+  auto near = [&](const std::vector<Pose2>& poses, const Pose2& x) {
+    for (const Pose2& q : poses) {
+      if (PositionError(q, x) < params_.twin_separation_m) return true;
+    }
+    return false;
+  };
+  std::vector<Pose2> closed;
+  for (const Pose2& t : told_apart_) closed.push_back(t.Compose(estimate));
+  for (size_t k = 1; k < clusters.size() && twins_.size() < kMaxTwins; ++k) {
+    const ParticleCluster& c = clusters[k];
+    if (c.weight < params_.rival_min_weight) continue;
+    if (PositionError(c.mean, estimate) < params_.twin_separation_m) continue;
+    if (near(open, c.mean) || near(closed, c.mean)) continue;
+    const Pose2 t = c.mean.Compose(InversePose(estimate));
+    twins_.push_back({t, std::log(c.weight / estimate_weight), true});
+    open.push_back(c.mean);
+    ++stats_.twins_found;
+  }
+}
+
 void SemanticLocalizer::CommonBeams(const Amcl& filter, const Pose2& x, const Pose2& y) {
   const ScanBeams& beams = filter.last_beams();
   const OccupancyGrid& g = map_->grid;
@@ -233,17 +259,22 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
   }
   tracking_ = true;
   OpenTwins(estimate);
+  OpenRivals(filter, estimate);
 
   // The evidence of this update: each hypothesis and the estimate at their best fit nearby.
   // Both on the beams that end on known cells at both poses, so that the two are scored on
   // the same evidence; each refined around its own pose on those beams. The twin is refined
   // around the symmetry's image each time, never from the last refinement: a twin that
   // followed its own best fit would random-walk off the copy.
+  // A rival, with no exact transform, follows its refined fit.
+  const Pose2 inverse_estimate = InversePose(estimate);
   for (TwinHypothesis& t : twins_) {
     const Pose2 twin = t.transform.Compose(estimate);
     CommonBeams(filter, estimate, twin);
-    t.log_odds += LogLikelihoodOnCommonBeams(filter, Refine(filter, twin)) -
+    const Pose2 fit = Refine(filter, twin);
+    t.log_odds += LogLikelihoodOnCommonBeams(filter, fit) -
                   LogLikelihoodOnCommonBeams(filter, Refine(filter, estimate));
+    if (t.rival) t.transform = fit.Compose(inverse_estimate);
   }
   for (size_t k = 0; k < twins_.size();) {
     if (twins_[k].log_odds < -params_.twin_told_apart_log_ratio) {
@@ -273,9 +304,12 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
     for (size_t i = 0; i < ps.size(); ++i) poses[i] = t.Compose(ps.Pose(i));
     std::vector<TwinHypothesis> moved;
     for (size_t k = 0; k < twins_.size(); ++k) {
-      if (k != best) moved.push_back({twins_[k].transform.Compose(back), twins_[k].log_odds - l});
+      if (k != best) {
+        moved.push_back(
+            {twins_[k].transform.Compose(back), twins_[k].log_odds - l, twins_[k].rival});
+      }
     }
-    moved.push_back({back, -l});
+    moved.push_back({back, -l, twins_[best].rival});
     for (Pose2& c : told_apart_) c = c.Compose(back);
     twins_ = std::move(moved);
     filter.SetParticles(poses);

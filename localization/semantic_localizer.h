@@ -30,6 +30,11 @@
 //                  (log odds < -twin_told_apart_log_ratio). A twin that becomes likelier
 //                  than the estimate by twin_switch_log_ratio takes the belief: the
 //                  particles are moved by T and the estimate becomes a twin.
+//                  Rivals: the other particle clusters of at least rival_min_weight when
+//                  the guard starts (or appearing later) join the twins, their prior log
+//                  odds the clusters' weight ratio and their pose their own refined fit,
+//                  so a place the filter was unsure of (the far end of a corridor, a room
+//                  turned by 90 degrees) is not forgotten when resampling thins it out.
 #pragma once
 
 #include <functional>
@@ -94,6 +99,8 @@ class SemanticLocalizer {
   void GuardTwins(Amcl& filter);
   // Opens the twins of `estimate` that no open or closed hypothesis covers.
   void OpenTwins(const Pose2& estimate);
+  // Opens the rival clusters of `filter` (rival_min_weight) that no hypothesis covers.
+  void OpenRivals(const Amcl& filter, const Pose2& estimate);
   // Whether transform t puts the estimate within twin_separation_m of a hypothesis in `list`.
   bool Covered(const std::vector<Pose2>& list, const Pose2& t, const Pose2& estimate) const;
   // The beams of the last update that end on known map cells at both x and y.
@@ -106,9 +113,12 @@ class SemanticLocalizer {
   // (f) a twin: the map transform taking the estimate to it (identical rooms are copies of
   // each other under one rigid transform, which holds as the robot moves; fixed from the
   // landmarks) and its log odds.
+  // A rival (a particle cluster the filter held beside the estimate, not a map symmetry)
+  // has no exact transform: it follows its own refined fit.
   struct TwinHypothesis {
     Pose2 transform;
     double log_odds = 0.0;
+    bool rival = false;
   };
   std::shared_ptr<const LandmarkSymmetries> symmetries_;
   std::vector<TwinHypothesis> twins_;

@@ -10,7 +10,56 @@ namespace {
 
 constexpr double kExplainedSigmas = 2.5;  // a detection within 2.5 sigma explains a landmark
 
+// Keeps the part of the convex polygon p[0..n) on the side s(q) <= 0 of a line through the
+// origin (Sutherland-Hodgman, one edge); returns the new vertex count (at most n + 1).
+int ClipHalfPlane(const Vec2* p, int n, double a, double b, Vec2* out) {
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2& u = p[i];
+    const Vec2& v = p[(i + 1) % n];
+    const double su = a * u.x + b * u.y, sv = a * v.x + b * v.y;
+    if (su <= 0.0) out[m++] = u;
+    if ((su < 0.0 && sv > 0.0) || (su > 0.0 && sv < 0.0)) {
+      const double t = su / (su - sv);
+      out[m++] = u + (v - u) * t;
+    }
+  }
+  return m;
+}
+
 }  // namespace
+
+Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw,
+                                               double sin_yaw) const {
+  const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
+  const Vec2 c{cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy};
+  const double hl = 0.5 * l.length_m, hw = 0.5 * l.width_m;
+  const double radius = std::hypot(hl, hw), d = c.Norm();
+  const double f = params_.fov_half_rad;
+  if (d <= radius || radius <= 0.0) return c;
+  const double b = std::abs(std::atan2(c.y, c.x)), spread = std::asin(radius / d);
+  if (b + spread <= f || b - spread >= f) return c;  // wholly inside or wholly outside
+  // The footprint straddles an edge of the field of view: the centroid of its part inside.
+  const double yaw = l.yaw_rad - x.yaw_rad;
+  const Vec2 u{std::cos(yaw), std::sin(yaw)}, v{-u.y, u.x};
+  Vec2 poly[4] = {c + u * hl + v * hw, c - u * hl + v * hw, c - u * hl - v * hw,
+                  c + u * hl - v * hw};
+  Vec2 tmp[8], clipped[8];
+  const double cf = std::cos(f), sf = std::sin(f);
+  int n = ClipHalfPlane(poly, 4, -sf, cf, tmp);  // bearing <= +f
+  n = ClipHalfPlane(tmp, n, -sf, -cf, clipped);  // bearing >= -f
+  double area2 = 0.0, cx = 0.0, cy = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2& p = clipped[i];
+    const Vec2& q = clipped[(i + 1) % n];
+    const double cross = p.x * q.y - q.x * p.y;
+    area2 += cross;
+    cx += (p.x + q.x) * cross;
+    cy += (p.y + q.y) * cross;
+  }
+  if (std::abs(area2) < 1e-6) return c;
+  return {cx / (3.0 * area2), cy / (3.0 * area2)};
+}
 
 SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const LandmarkMap> landmarks,
                                                    std::shared_ptr<const AmclMap> map,
@@ -49,13 +98,18 @@ double SemanticMeasurementModel::DetectionLogRatio(const SemanticObservation& z,
   const auto& container = landmarks_->Container(z.cls);
   const double sr = params_.range_sigma_m, sb = params_.bearing_sigma_rad;
   double best = 0.0;  // max over L of the unnormalized Gaussian exp(-q/2)
+  const double cos_yaw = std::cos(x.yaw_rad), sin_yaw = std::sin(x.yaw_rad);
   for (const Landmark& l : container) {
-    const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
-    const double dr = (z.range_m - ExpectedRange(l, std::hypot(dx, dy))) / sr;
-    double q = dr * dr;
+    double q = 0.0;
     if (use_bearing) {
-      const double db = NormalizeAngle(z.bearing_rad - (std::atan2(dy, dx) - x.yaw_rad)) / sb;
-      q += db * db;
+      const Vec2 b = VisibleCentroid(l, x, cos_yaw, sin_yaw);
+      const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
+      const double db = NormalizeAngle(z.bearing_rad - std::atan2(b.y, b.x)) / sb;
+      q = dr * dr + db * db;
+    } else {
+      const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
+      const double dr = (z.range_m - ExpectedRange(l, std::hypot(dx, dy))) / sr;
+      q = dr * dr;
     }
     best = std::max(best, std::exp(-0.5 * q));
   }
@@ -106,11 +160,10 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
     for (const int i : near) {
       const Landmark& l = all_[static_cast<size_t>(i)];
       if (l.cls != z.cls) continue;
-      const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
-      const double dr = (z.range_m - ExpectedRange(l, std::hypot(dx, dy))) / sr;
-      // Bearing in the base frame: rotate (dx, dy) by -yaw.
-      const double bx = cos_yaw * dx + sin_yaw * dy, by = -sin_yaw * dx + cos_yaw * dy;
-      const double db = NormalizeAngle(z.bearing_rad - std::atan2(by, bx)) / sb;
+      // The landmark as the camera sees it, in the base frame.
+      const Vec2 b = VisibleCentroid(l, x, cos_yaw, sin_yaw);
+      const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
+      const double db = NormalizeAngle(z.bearing_rad - std::atan2(b.y, b.x)) / sb;
       best_q = std::min(best_q, dr * dr + db * db);
     }
     if (std::isfinite(best_q)) {
@@ -125,9 +178,10 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
       const double d = std::hypot(dx, dy);
       if (d > params_.miss_range_m) continue;
       const double bx = cos_yaw * dx + sin_yaw * dy, by = -sin_yaw * dx + cos_yaw * dy;
-      const double bearing = std::atan2(by, bx);
-      if (std::abs(bearing) > params_.fov_half_rad) continue;
-      const double r = ExpectedRange(l, d);
+      if (std::abs(std::atan2(by, bx)) > params_.fov_half_rad) continue;
+      const Vec2 seen = VisibleCentroid(l, x, cos_yaw, sin_yaw);
+      const double bearing = std::atan2(seen.y, seen.x);
+      const double r = ExpectedRange(l, seen.Norm());
       bool explained = false;
       for (const SemanticObservation& z : frame) {
         if (z.cls != l.cls) continue;

@@ -7,7 +7,9 @@
 //   detection j   p(z_j | x) = (1 - c) max_L N(r_j - r^(L, x); sigma_r) N(theta_j - theta^(L,
 //                 x); sigma_theta) + c / (r_max 2 fov_half)
 //                 over the landmarks L of z_j's class, with r^ = |L - x| - the visible-surface
-//                 offset and theta^ = atan2(L - x) - yaw (Eq. 9); c is the clutter weight
+//                 offset and theta^ = atan2(L - x) - yaw (Eq. 9), L the footprint's centroid
+//                 or, for a footprint cut by the edge of the view, the centroid of its visible
+//                 part (VisibleCentroid); c is the clutter weight
 //                 (false positives and confused labels), uniform over the field of view;
 //   miss          each landmark that should be seen from x (in the field of view, within
 //                 miss_range_m, line of sight free on the grid) and that no detection of its
@@ -58,6 +60,11 @@ class SemanticMeasurementModel {
   bool LineOfSightFree(const Vec2& from, const Landmark& l) const;
   // The range the camera would report for landmark l seen from a point at distance d.
   double ExpectedRange(const Landmark& l, double d) const;
+  // Where the camera at pose x sees landmark l, in x's base frame: its footprint centroid, or,
+  // when the footprint straddles an edge of the field of view, the centroid of the part
+  // inside (the visible points' bearing then follows the visible part, not the whole object:
+  // a bed seen close up at the image's edge). cos_yaw, sin_yaw: of x.yaw_rad.
+  Vec2 VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw, double sin_yaw) const;
 
   const SemanticMeasurementParams& params() const { return params_; }
   const LandmarkMap& landmarks() const { return *landmarks_; }

@@ -47,9 +47,10 @@ struct SemanticMeasurementParams {
   // objects, which are often missed, out of the term.
   double detection_prob = 0.6;
   double miss_range_m = 3.0;
-  // The camera's horizontal half field of view and maximum range (D435 colour: 69 deg
-  // horizontal, used to 4 m; rgbd_camera.h).
-  double fov_half_rad = 0.6;
+  // The camera's horizontal half field of view and maximum range: the D435 colour stream at
+  // 4:3 (both presets of rgbd_camera.h, fx = 615 px at 640 px wide) sees atan(320 / 615) =
+  // 0.48 rad either side (its 69 deg is the 16:9 stream's); used to 4 m.
+  double fov_half_rad = 0.48;
   double max_range_m = 4.0;
   // Each detection's log-likelihood ratio against clutter is capped at this value (log 20):
   // one detection can favour a pose by a factor 20 at most, so a few confident detections do
@@ -110,6 +111,14 @@ struct SemanticParams {
   double twin_told_apart_log_ratio = 6.9;
   double twin_switch_log_ratio = 3.0;
   double twin_separation_m = 1.5;
+  // Rival modes: once a cluster dominates, every other particle cluster holding at least
+  // rival_min_weight of the weight, and farther than twin_separation_m from the estimate,
+  // is kept as a hypothesis too (with the clusters' weight ratio as its prior log odds), so
+  // the place the filter was unsure about is not forgotten when resampling thins it out: the
+  // same evidence must tell it apart before convergence is reported. 0.01: a cluster of
+  // about 1 % of the particles, as many as a 10,000-particle belief keeps around a spot the
+  // laser cannot rule out (KLD's 500-particle floor keeps none that small). 0 turns it off.
+  double rival_min_weight = 0.01;
 };
 
 // Algorithm 2 as the paper runs it (all switches off).

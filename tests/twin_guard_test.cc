@@ -21,6 +21,7 @@
 #include "sim/localization_trial.h"
 #include "sim/rgbd_camera.h"
 #include "sim/semantic_map_builder.h"
+#include "tests/amcl_test_support.h"
 #include "worlds/generator.h"
 #include "worlds/random.h"
 
@@ -183,6 +184,78 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
   EXPECT_GE(amcl_wrong, 3) << "the identical rooms must fool plain AMCL";
   EXPECT_GT(plus_twins, 2 * kTrials) << "most trials must open the three twins of a room";
   EXPECT_LE(plus_wrong, 1);
+}
+
+// An 8 m x 2 m hall, its own image under a half turn about its centre (4, 1): a robot at
+// (2, 1) facing +x and one at (6, 1) facing -x see the same scan.
+std::shared_ptr<const AmclMap> SymmetricHall() {
+  OccupancyGrid g(200, 80, 0.05, Pose2{-1.0, -1.0, 0.0}, kCellUnknown);
+  for (int y = 20; y < 60; ++y) {
+    for (int x = 20; x < 180; ++x) g.At(x, y) = kCellFree;
+  }
+  for (int x = 19; x <= 180; ++x) g.At(x, 19) = g.At(x, 60) = kCellOccupied;
+  for (int y = 19; y <= 60; ++y) g.At(19, y) = g.At(180, y) = kCellOccupied;
+  return MakeAmclMap(std::move(g), 2.0);
+}
+
+// The belief holds two clusters, 70 % at the truth and 30 % at its image, then resampling
+// thins the second out: with rival tracking the guard remembers it and Max_weight stays at
+// the estimate's share, since nothing seen since tells the two apart; without, the filter
+// reports certainty.
+double ReportedAfterThinning(double rival_min_weight, int* rivals) {
+  const auto map = SymmetricHall();
+  AmclParams ap;
+  ap.max_particles = 2000;
+  Amcl filter(map, ap, 3);
+  SemanticParams sp = SemanticPlusParams();
+  sp.rival_min_weight = rival_min_weight;
+  SemanticLocalizer localizer(std::make_shared<const LandmarkMap>(), map, sp, 5);
+  localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
+  const Pose2 truth{2.0, 1.0, 0.0}, image{6.0, 1.0, M_PI};
+  Rng rng(7);
+  auto around = [&](const Pose2& p, int n, std::vector<Pose2>* out) {
+    for (int i = 0; i < n; ++i) {
+      out->push_back({p.x + rng.Normal(0.0, 0.05), p.y + rng.Normal(0.0, 0.05),
+                      p.yaw_rad + rng.Normal(0.0, 0.02)});
+    }
+  };
+  std::vector<Pose2> poses;
+  around(truth, 1400, &poses);
+  around(image, 600, &poses);
+  filter.SetParticles(poses);
+  amcl_testing::ScanSpec spec;
+  const OdometryReading odom{0.0, Pose2{}, 0.0, 0.0};
+  auto update = [&] {
+    filter.ForceUpdate();
+    filter.Update(odom, amcl_testing::SimulateScan(map->grid, truth, spec, rng));
+    localizer.AfterUpdate(filter);
+  };
+  update();
+  EXPECT_NEAR(filter.max_weight(), 0.7, 0.05);
+  poses.clear();
+  around(truth, 2000, &poses);
+  filter.SetParticles(poses);
+  for (int i = 0; i < 3; ++i) update();
+  EXPECT_GT(filter.max_weight(), 0.99);
+  *rivals = localizer.stats().twins_found;
+  if (*rivals > 0) {
+    const std::vector<Pose2> twins = localizer.TwinPoses(filter.estimate());
+    EXPECT_EQ(twins.size(), 1u);
+    if (!twins.empty()) {
+      EXPECT_LT(PositionError(twins.front(), image), 0.3);
+    }
+  }
+  return localizer.ReportedMaxWeight(filter);
+}
+
+TEST(TwinGuard, ARivalClusterIsRememberedWhenResamplingThinsItOut) {
+  int rivals = 0;
+  const double kept = ReportedAfterThinning(0.01, &rivals);
+  EXPECT_EQ(rivals, 1);
+  EXPECT_NEAR(kept, 0.7, 0.1) << "the image's share must stay in the estimate's posterior";
+  const double forgotten = ReportedAfterThinning(0.0, &rivals);
+  EXPECT_EQ(rivals, 0);
+  EXPECT_GT(forgotten, 0.99);
 }
 
 }  // namespace

@@ -1,0 +1,162 @@
+// The semantic measurement model's visible part of a landmark (issue 6, switch d): a footprint
+// cut by the edge of the camera's view is seen at the centroid of the part inside, checked
+// against analytic geometry and against the simulated camera's bearings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "localization/amcl_map.h"
+#include "localization/landmark_map.h"
+#include "localization/semantic_measurement_model.h"
+#include "localization/semantic_observation.h"
+#include "robot/robot_description.h"
+#include "sim/physics_world.h"
+#include "sim/rgbd_camera.h"
+#include "sim/scenario.h"
+#include "worlds/generator.h"
+#include "worlds/random.h"
+#include "worlds/world.h"
+
+namespace semloc {
+namespace {
+
+std::shared_ptr<const AmclMap> EmptyMap() {
+  OccupancyGrid g(200, 200, 0.05, Pose2{-5.0, -5.0, 0.0}, kCellFree);
+  return MakeAmclMap(std::move(g), 2.0);
+}
+
+SemanticMeasurementModel ModelWithHalfFov(double fov_half_rad,
+                                          std::shared_ptr<LandmarkMap> landmarks = nullptr) {
+  SemanticMeasurementParams p;
+  p.fov_half_rad = fov_half_rad;
+  if (!landmarks) landmarks = std::make_shared<LandmarkMap>();
+  return SemanticMeasurementModel(landmarks, EmptyMap(), p);
+}
+
+Landmark Box(Vec2 centre, double yaw_rad, double length_m, double width_m) {
+  Landmark l;
+  l.cls = ObjectClass::kBed;
+  l.centroid = centre;
+  l.yaw_rad = yaw_rad;
+  l.length_m = length_m;
+  l.width_m = width_m;
+  return l;
+}
+
+Vec2 Rotate(const Vec2& v, double a) {
+  return {std::cos(a) * v.x - std::sin(a) * v.y, std::sin(a) * v.x + std::cos(a) * v.y};
+}
+
+TEST(SemanticVisibility, FootprintCutByTheEdgeOfViewIsSeenAtItsVisibleCentroid) {
+  // Half field of view 45 degrees: the left edge is the line y = x. A 2 m square centred on
+  // (3, 3) is cut along its diagonal; the part inside (y <= x) is the triangle (2, 2), (4, 2),
+  // (4, 4), centroid (10/3, 8/3). The right edge mirrors it.
+  const SemanticMeasurementModel model = ModelWithHalfFov(M_PI / 4.0);
+  const Pose2 origin{0.0, 0.0, 0.0};
+  Vec2 c = model.VisibleCentroid(Box({3.0, 3.0}, 0.0, 2.0, 2.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(c.x, 10.0 / 3.0, 1e-9);
+  EXPECT_NEAR(c.y, 8.0 / 3.0, 1e-9);
+  c = model.VisibleCentroid(Box({3.0, -3.0}, 0.0, 2.0, 2.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(c.x, 10.0 / 3.0, 1e-9);
+  EXPECT_NEAR(c.y, -8.0 / 3.0, 1e-9);
+
+  // The same scene turned and shifted: the answer, in the base frame, does not change.
+  const double a = 0.7;
+  const Pose2 robot{1.5, -2.0, a};
+  const Vec2 centre = Rotate({3.0, 3.0}, a) + robot.Position();
+  c = model.VisibleCentroid(Box(centre, a, 2.0, 2.0), robot, std::cos(a), std::sin(a));
+  EXPECT_NEAR(c.x, 10.0 / 3.0, 1e-9);
+  EXPECT_NEAR(c.y, 8.0 / 3.0, 1e-9);
+
+  // Wholly inside, wholly outside, or around the camera: the footprint's centroid.
+  for (const Vec2 p : {Vec2{4.0, 0.5}, Vec2{-3.0, 0.0}, Vec2{0.0, 5.0}, Vec2{0.2, 0.1}}) {
+    c = model.VisibleCentroid(Box(p, 0.3, 1.0, 0.5), origin, 1.0, 0.0);
+    EXPECT_NEAR(c.x, p.x, 1e-12);
+    EXPECT_NEAR(c.y, p.y, 1e-12);
+  }
+}
+
+TEST(SemanticVisibility, ADetectionAtTheEdgeOfViewFavoursTheTrueHeading) {
+  // A 2 m x 0.9 m bed half out of view on the left. The camera reports the bearing of what it
+  // sees; the true heading must explain that better than the heading that would put the whole
+  // bed's centroid on the reported bearing (what a point landmark model prefers).
+  auto landmarks = std::make_shared<LandmarkMap>();
+  const Landmark bed = Box({1.6, 1.2}, 0.0, 2.0, 0.9);
+  landmarks->Add(bed);
+  SemanticMeasurementParams p;
+  const SemanticMeasurementModel model(landmarks, EmptyMap(), p);
+  const Pose2 truth{0.0, 0.0, 0.0};
+  const Vec2 seen =
+      model.VisibleCentroid(landmarks->Container(ObjectClass::kBed).front(), truth, 1.0, 0.0);
+  ASSERT_GT(std::atan2(bed.centroid.y, bed.centroid.x) - std::atan2(seen.y, seen.x), 0.08);
+  SemanticObservation z;
+  z.cls = ObjectClass::kBed;
+  z.confidence = 0.9f;
+  z.range_m = model.ExpectedRange(bed, seen.Norm());
+  z.bearing_rad = std::atan2(seen.y, seen.x);
+  const double centred_yaw = std::atan2(bed.centroid.y, bed.centroid.x) - z.bearing_rad;
+  // Uncapped: the cap (max_log_ratio) would hide the difference.
+  const double at_truth = model.DetectionLogRatio(z, truth, true, false);
+  const double at_centred = model.DetectionLogRatio(z, Pose2{0.0, 0.0, centred_yaw}, true, false);
+  EXPECT_GT(at_truth, at_centred + 0.1) << at_truth << " against " << at_centred;
+}
+
+TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
+  // Frames of the paper building from random free poses, perfect segmentation: for every
+  // detection of an object whose footprint the view's edge cuts, the bearing the camera
+  // reports is nearer the visible part's centroid than the whole footprint's.
+  GeneratorParams gp;
+  gp.template_name = "paper";
+  gp.seed = 1;
+  const World world = GenerateWorld(gp);
+  const RobotDescription robot;
+  const PhysicsWorld physics(world, robot);
+  RgbdCameraParams cp = RgbdCameraParamsFor(robot);
+  cp.intrinsics = CameraPreset("d435_320x240");
+  cp.segmentation.enabled = false;  // perfect segmentation
+  RgbdCamera camera(world, cp);
+  const double fov_half = std::atan(cp.intrinsics.cx / cp.intrinsics.fx);
+  const SemanticMeasurementModel model = ModelWithHalfFov(fov_half);
+
+  Rng pose_rng(21), rng(5);
+  RgbdFrame frame;
+  std::vector<double> visible_error, centroid_error;
+  for (int n = 0; n < 250; ++n) {
+    const Pose2 x = DrawFreePose(world, physics, pose_rng);
+    camera.CaptureAt(x, 0.0, rng, &frame);
+    for (const SemanticObservation& z : ExtractSemanticObservations(frame)) {
+      if (z.truth_object_index < 0) continue;
+      const Polygon box = ObjectFootprint(world.objects[z.truth_object_index]);
+      ASSERT_EQ(box.size(), 4u);
+      const Vec2 e1 = box[1] - box[0], e2 = box[2] - box[1];
+      const Landmark l = Box((box[0] + box[2]) * 0.5, std::atan2(e1.y, e1.x), e1.Norm(), e2.Norm());
+      const double c = std::cos(x.yaw_rad), s = std::sin(x.yaw_rad);
+      const Vec2 d = l.centroid - x.Position();
+      const Vec2 whole{c * d.x + s * d.y, -s * d.x + c * d.y};
+      const Vec2 seen = model.VisibleCentroid(l, x, c, s);
+      if ((seen - whole).Norm() < 0.05) continue;  // not cut by the view's edge
+      visible_error.push_back(std::abs(NormalizeAngle(z.bearing_rad - std::atan2(seen.y, seen.x))));
+      centroid_error.push_back(
+          std::abs(NormalizeAngle(z.bearing_rad - std::atan2(whole.y, whole.x))));
+    }
+  }
+  ASSERT_GE(visible_error.size(), 20u);
+  double visible = 0.0, centroid = 0.0;
+  for (size_t i = 0; i < visible_error.size(); ++i) {
+    visible += visible_error[i];
+    centroid += centroid_error[i];
+  }
+  visible /= static_cast<double>(visible_error.size());
+  centroid /= static_cast<double>(centroid_error.size());
+  RecordProperty("cut_detections", static_cast<int>(visible_error.size()));
+  std::printf("%zu cut detections: mean bearing error %.3f rad (visible part), %.3f (centroid)\n",
+              visible_error.size(), visible, centroid);
+  EXPECT_LT(visible, 0.5 * centroid) << visible << " rad against " << centroid << " rad over "
+                                     << visible_error.size() << " detections";
+}
+
+}  // namespace
+}  // namespace semloc
