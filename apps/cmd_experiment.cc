@@ -1,5 +1,6 @@
 // semloc experiment --world W --map MAPDIR --methods amcl,semantic,semantic+
-//                   --particles A:B:STEP|A,B,C --trials T [--jobs J] [--shard K/N] [--seed S] -o DIR
+//                   --particles A:B:STEP|A,B,C --trials T [--jobs J] [--shard K/N] [--seed S]
+//                   [--motion wander|errands] -o DIR
 // semloc experiment merge DIR... -o DIR
 #include <sys/wait.h>
 #include <unistd.h>
@@ -42,6 +43,7 @@ struct ExperimentOptions {
   uint64_t seed = 0;
   int max_iterations = 200;
   double max_sim_time_s = 300.0;
+  std::string motion = "wander";
   bool plots = true;
 };
 
@@ -77,6 +79,7 @@ nlohmann::ordered_json PlanJson(const ExperimentPlan& plan, const ExperimentOpti
   j["seed"] = plan.seed;
   j["max_iterations"] = o.max_iterations;
   j["max_sim_time_s"] = o.max_sim_time_s;
+  j["motion"] = o.motion;
   j["shard"] = std::to_string(plan.shard_index + 1) + "/" + std::to_string(plan.shard_count);
   return j;
 }
@@ -85,11 +88,11 @@ nlohmann::ordered_json PlanJson(const ExperimentPlan& plan, const ExperimentOpti
 void RunPlots(const std::filesystem::path& dir, const std::string& command, uint64_t seed) {
   const std::filesystem::path script = dir / ".plot_experiment.py";
   WriteFileAtomically(script.string(), kPlotExperimentPy);
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3"
-                                                                         : "python3";
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string seed_text = std::to_string(seed);
-  std::vector<std::string> args = {python, script.string(), dir.string(), "--command", command,
-                                   "--seed", seed_text};
+  std::vector<std::string> args = {python,  script.string(), dir.string(), "--command",
+                                   command, "--seed",        seed_text};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -120,9 +123,7 @@ void WriteTables(const std::filesystem::path& dir, std::vector<TrialRecord> reco
   WriteFileAtomically((dir / "table1.md").string(), Table1Markdown(summary));
 }
 
-void PrintSummary(const std::filesystem::path& dir) {
-  std::cerr << ReadText(dir / "table1.md");
-}
+void PrintSummary(const std::filesystem::path& dir) { std::cerr << ReadText(dir / "table1.md"); }
 
 void RunExperiment(const ExperimentOptions& o) {
   ExperimentPlan plan;
@@ -142,6 +143,7 @@ void RunExperiment(const ExperimentOptions& o) {
   setup.params = o.params;
   setup.max_iterations = o.max_iterations;
   setup.max_sim_time_s = o.max_sim_time_s;
+  setup.motion = ParseTrialMotion(o.motion, "--motion");
   const TrialSetup trials(setup, plan.methods);
 
   const std::vector<TrialTask> tasks = PlanTasks(plan);
@@ -215,9 +217,10 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
     if (first.is_null()) {
       first = same;
     } else if (same != first) {
-      throw InputError(plan_path, 0, "", "belongs to another experiment than " + dirs.front() +
-                                             " (world, map, methods, particles, trials or seed "
-                                             "differ)");
+      throw InputError(plan_path, 0, "",
+                       "belongs to another experiment than " + dirs.front() +
+                           " (world, map, methods, particles, trials, seed, "
+                           "caps or motion differ)");
     }
     ExperimentPlan p;
     ParseShard(plan["shard"].get<std::string>(), p);
@@ -226,8 +229,8 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
     }
     shard_count = p.shard_count;
     if (!shards.insert(p.shard_index).second) {
-      throw InputError(plan_path, 0, "shard", "shard " + plan["shard"].get<std::string>() +
-                                                  " given twice");
+      throw InputError(plan_path, 0, "shard",
+                       "shard " + plan["shard"].get<std::string>() + " given twice");
     }
     const std::filesystem::path trials_path = dir / "trials.csv";
     std::vector<TrialRecord> records = ParseTrialsCsv(ReadText(trials_path), trials_path.string());
@@ -236,16 +239,16 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
     all.insert(all.end(), records.begin(), records.end());
   }
   if (static_cast<int>(shards.size()) != shard_count) {
-    throw InputError("command line", 0, "DIR", "incomplete: " + std::to_string(shards.size()) +
-                                                    " of " + std::to_string(shard_count) +
-                                                    " shards given");
+    throw InputError("command line", 0, "DIR",
+                     "incomplete: " + std::to_string(shards.size()) + " of " +
+                         std::to_string(shard_count) + " shards given");
   }
   const std::vector<std::string> methods = first["methods"].get<std::vector<std::string>>();
   const auto staging = StagingDir(out);
   try {
     WriteTables(staging, all, methods);
-    nlohmann::ordered_json plan = nlohmann::ordered_json::parse(ReadText(
-        std::filesystem::path(dirs.front()) / "experiment.json"));
+    nlohmann::ordered_json plan = nlohmann::ordered_json::parse(
+        ReadText(std::filesystem::path(dirs.front()) / "experiment.json"));
     plan["shard"] = "1/1";
     plan["merged_from"] = dirs;
     WriteFileAtomically((staging / "experiment.json").string(), plan.dump(2) + "\n");
@@ -279,8 +282,9 @@ void SetCommandLine(int argc, char** argv) {
 const std::string& CommandLine() { return g_command_line; }
 
 void AddExperimentCommands(CLI::App& app) {
-  auto* exp = app.add_subcommand("experiment", "Run the paper's evaluation: methods x particle "
-                                               "counts x trials, tables, plots and a report");
+  auto* exp = app.add_subcommand("experiment",
+                                 "Run the paper's evaluation: methods x particle "
+                                 "counts x trials, tables, plots and a report");
   static ExperimentOptions o;
   exp->add_option("--world", o.world, "World YAML");
   exp->add_option("--map", o.map_dir, "Map directory (map.yaml, semantic.yaml)");
@@ -298,6 +302,10 @@ void AddExperimentCommands(CLI::App& app) {
   exp->add_option("--max-iterations", o.max_iterations, "Cap on filter updates per trial")
       ->capture_default_str();
   exp->add_option("--max-sim-time", o.max_sim_time_s, "Cap on simulated seconds per trial")
+      ->capture_default_str();
+  exp->add_option("--motion", o.motion,
+                  "The robot's motion in every trial: wander (the paper's protocol) or errands "
+                  "(A* paths to random goals across the building)")
       ->capture_default_str();
   exp->add_flag("!--no-plots", o.plots, "Write the tables only (no python3 needed)");
   exp->add_option("-o,--out", o.out, "Output directory");

@@ -34,6 +34,7 @@ struct LocalizeOptions {
   int trial = 0;
   int max_iterations = 300;
   double max_sim_time_s = 300;
+  std::string motion = "wander";
   double odom_alpha = 0.02;  // log replay: noise on corrected-pose increments
   int start_scan = 0;        // log replay: index of the scan the filter starts at
   // Videos and snapshots (simulated trials).
@@ -127,6 +128,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   so.camera_preset = o.camera_preset;
   so.max_iterations = o.max_iterations;
   so.max_sim_time_s = o.max_sim_time_s;
+  so.motion = ParseTrialMotion(o.motion, "--motion");
   const TrialSetup setup(so, {o.method});
   const uint64_t trial_seed = TrialSeed(o.seed, o.trial);
   const Pose2 start = o.start.empty() ? setup.StartPose(o.trial, trial_seed) : ParseStart(o.start);
@@ -286,6 +288,9 @@ void AddLocalizeCommands(CLI::App& app) {
   loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")
       ->capture_default_str();
   loc->add_option("--max-sim-time", o.max_sim_time_s, "Cap on simulated seconds")
+      ->capture_default_str();
+  loc->add_option("--motion", o.motion,
+                  "Simulated trials: the robot's motion, wander or errands (as semloc experiment)")
       ->capture_default_str();
   loc->add_option("--odom-alpha", o.odom_alpha,
                   "Log replay: odometry noise (alpha1..4) on the corrected-pose increments")

@@ -143,6 +143,7 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   TrialParams tp;
   tp.max_iterations = options_.max_iterations;
   tp.max_sim_time_s = options_.max_sim_time_s;
+  tp.motion = options_.motion;
   LocalizationTrial t(world_, map_, sim_params_, p, start, trial_seed, tp);
   t.SetMethodName(method);
   if (observer) t.SetObserver(observer);

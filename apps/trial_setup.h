@@ -31,6 +31,7 @@ struct TrialSetupOptions {
   std::string camera_preset = "d435_320x240";  // the semantic methods' camera
   int max_iterations = 300;
   double max_sim_time_s = 300.0;
+  TrialMotion motion = TrialMotion::kWander;
 };
 
 class TrialSetup {

@@ -3,10 +3,23 @@
 #include <chrono>
 
 #include "localization/particle_clusters.h"
+#include "robot/errand_controller.h"
 #include "robot/wander_controller.h"
 #include "sim/scenario.h"
+#include "worlds/input_error.h"
+#include "worlds/rasterize.h"
 
 namespace semloc {
+
+const char* TrialMotionName(TrialMotion m) {
+  return m == TrialMotion::kErrands ? "errands" : "wander";
+}
+
+TrialMotion ParseTrialMotion(const std::string& name, const std::string& field) {
+  if (name == "wander") return TrialMotion::kWander;
+  if (name == "errands") return TrialMotion::kErrands;
+  throw InputError("command line", 0, field, "must be wander or errands, got '" + name + "'");
+}
 
 LocalizationTrial::LocalizationTrial(const World& world, std::shared_ptr<const AmclMap> map,
                                      const SimulationParams& sim_params,
@@ -33,10 +46,22 @@ TrialResult LocalizationTrial::Run() {
   // The robot's motion depends on the seed only, never on the method: the same control for
   // every method (the paper: "the amount of robot state control is the same").
   Simulation sim(world_, sim_params_, start_, seed_);
-  WanderParams wp;
-  wp.seed = seed_ ^ 0x3a9d;
-  wp.cruise_v_mps = params_.wander_cruise_v_mps;
-  sim.SetController(std::make_unique<WanderController>(sim_params_.robot, wp));
+  if (params_.motion == TrialMotion::kErrands) {
+    RasterizeOptions cs;  // the configuration space, as the coverage tour's
+    cs.z_low_m = 0.0;
+    cs.z_high_m = 0.2;
+    cs.inflation_m = sim_params_.robot.CircumscribedRadius();
+    ErrandParams ep;
+    ep.seed = seed_ ^ 0x3a9d;
+    ep.follower.cruise_v_mps = params_.wander_cruise_v_mps;
+    sim.SetController(
+        std::make_unique<ErrandController>(RasterizeWorld(world_, cs), sim_params_.robot, ep));
+  } else {
+    WanderParams wp;
+    wp.seed = seed_ ^ 0x3a9d;
+    wp.cruise_v_mps = params_.wander_cruise_v_mps;
+    sim.SetController(std::make_unique<WanderController>(sim_params_.robot, wp));
+  }
 
   Amcl filter(map_, amcl_params_, seed_ ^ 0x6a4c);
   // The camera exists only for the semantic methods; its frames are taken from the robot's

@@ -24,11 +24,21 @@
 
 namespace semloc {
 
+// How the robot moves during a trial (the same for every method): the wander controller's
+// local random walk (wander_controller.h; the paper's protocol) or errands to random goals
+// across the building (errand_controller.h), for large buildings whose identical rooms only
+// the way out of them tells apart.
+enum class TrialMotion { kWander, kErrands };
+// "wander" / "errands"; ParseTrialMotion throws InputError naming `field` for anything else.
+const char* TrialMotionName(TrialMotion m);
+TrialMotion ParseTrialMotion(const std::string& name, const std::string& field);
+
 struct TrialParams {
   int max_iterations = 300;            // filter updates (the paper's slowest AMCL run took 163)
   double max_sim_time_s = 300.0;       // simulated seconds
   int updates_after_convergence = 10;  // the estimate must hold this long to count
   double wander_cruise_v_mps = 0.2;
+  TrialMotion motion = TrialMotion::kWander;
 };
 
 // What a trial hands to the caller once with the initial belief (iteration 0) and after every

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "robot/astar_planner.h"
 #include "robot/controller.h"
 #include "robot/coverage_tour.h"
+#include "robot/errand_controller.h"
 #include "robot/laser_scan.h"
 #include "robot/robot_description.h"
 #include "robot/wander_controller.h"
@@ -294,6 +297,80 @@ TEST(WaypointFollower, ReachesAGoalInThePaperWorld) {
   EXPECT_LT((pose.Position() - goal).Norm(), WaypointFollowerParams{}.goal_tolerance_m);
   // Not much slower than cruising the path length.
   EXPECT_LT(t, 2.0 * path.length_m / WaypointFollowerParams{}.cruise_v_mps + 20.0);
+}
+
+// --- ErrandController ----------------------------------------------------------------------
+
+struct ErrandRun {
+  std::vector<Pose2> poses;
+  std::vector<VelocityCommand> commands;
+  bool always_free = true;
+};
+
+// The free configuration-space pose nearest the centre of room 0, facing +x.
+Pose2 FreeStartInFirstRoom(const World& world) {
+  const RobotDescription robot;
+  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const Vec2 c = Centroid(world.rooms[0].polygon);
+  const std::optional<CellIndex> cell = AStarPlanner(cspace).SnapToTraversable(c);
+  EXPECT_TRUE(cell.has_value());
+  const Vec2 p = cell ? cspace.CellCentre(cell->x, cell->y) : c;
+  return {p.x, p.y, 0.0};
+}
+
+ErrandRun RunErrands(const World& world, const Pose2& start, uint64_t seed, double limit_s,
+                     int min_goals_reached) {
+  const RobotDescription robot;
+  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  EXPECT_TRUE(FreeAt(cspace, start.Position()));
+  ErrandParams p;
+  p.seed = seed;
+  ErrandController errands(cspace, robot, p);
+  ErrandRun run;
+  Pose2 pose = start;
+  for (double t = 0.0; t < limit_s; t += kDt) {
+    const VelocityCommand c = errands.Update({t, pose, nullptr, kDt});
+    Integrate(pose, c, kDt);
+    run.poses.push_back(pose);
+    run.commands.push_back(c);
+    run.always_free = run.always_free && FreeAt(cspace, pose.Position());
+  }
+  EXPECT_FALSE(errands.Done());
+  EXPECT_GE(errands.GoalsReached(), min_goals_reached) << "in " << limit_s << " s";
+  for (const Vec2& g : errands.Goals()) EXPECT_TRUE(FreeAt(cspace, g));
+  return run;
+}
+
+TEST(ErrandController, LeavesTheStartRoomAndVisitsOthers) {
+  // A 12-room hotel, starting in a room: within 300 s the robot has been in at least four
+  // other rooms or corridors, never off the free configuration space.
+  const World world = GenerateWorld(Template("hotel", 12));
+  const Pose2 start = FreeStartInFirstRoom(world);
+  const ErrandRun run = RunErrands(world, start, 3, 300.0, 3);
+  EXPECT_TRUE(run.always_free);
+  std::set<int> visited;
+  for (const Pose2& p : run.poses) visited.insert(RoomContaining(world, p.Position()));
+  visited.erase(-1);
+  EXPECT_GE(visited.size(), 5u);
+  double farthest = 0.0;
+  for (const Pose2& p : run.poses) {
+    farthest = std::max(farthest, (p.Position() - start.Position()).Norm());
+  }
+  EXPECT_GT(farthest, 6.0);
+}
+
+TEST(ErrandController, SameSeedSameCommandsAnotherSeedAnotherRoute) {
+  const World world = GenerateWorld(Template("hotel", 12));
+  const Pose2 start = FreeStartInFirstRoom(world);
+  const ErrandRun a = RunErrands(world, start, 3, 120.0, 1);
+  const ErrandRun b = RunErrands(world, start, 3, 120.0, 1);
+  const ErrandRun other = RunErrands(world, start, 4, 120.0, 1);
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  for (size_t i = 0; i < a.commands.size(); ++i) {
+    ASSERT_EQ(a.commands[i].v_mps, b.commands[i].v_mps) << i;
+    ASSERT_EQ(a.commands[i].w_radps, b.commands[i].w_radps) << i;
+  }
+  EXPECT_GT((a.poses.back().Position() - other.poses.back().Position()).Norm(), 0.5);
 }
 
 // --- CoverageTour -------------------------------------------------------------------------

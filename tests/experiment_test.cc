@@ -158,16 +158,19 @@ TEST(Experiment, ShardsPartitionTheTasks) {
 TEST(Experiment, ParallelRunsKeepTheTaskOrderAndRethrow) {
   std::vector<TrialTask> tasks;
   for (int t = 0; t < 50; ++t) tasks.push_back({"amcl", 1000, t});
-  const auto runner = [](const TrialTask& t) { return Record(t.method, t.particles, t.trial, true, true); };
+  const auto runner = [](const TrialTask& t) {
+    return Record(t.method, t.particles, t.trial, true, true);
+  };
   const auto one = RunTrialTasks(tasks, runner, 1);
   const auto four = RunTrialTasks(tasks, runner, 4);
   EXPECT_EQ(TrialsCsv(one), TrialsCsv(four));
-  EXPECT_THROW(RunTrialTasks(tasks,
-                             [](const TrialTask& t) -> TrialRecord {
-                               if (t.trial == 17) throw std::runtime_error("boom");
-                               return Record(t.method, t.particles, t.trial, true, true);
-                             },
-                             3),
+  EXPECT_THROW(RunTrialTasks(
+                   tasks,
+                   [](const TrialTask& t) -> TrialRecord {
+                     if (t.trial == 17) throw std::runtime_error("boom");
+                     return Record(t.method, t.particles, t.trial, true, true);
+                   },
+                   3),
                std::runtime_error);
   EXPECT_NE(TrialSeed(1, 0), TrialSeed(1, 1));
   EXPECT_NE(TrialSeed(1, 0), TrialSeed(2, 0));
@@ -229,6 +232,18 @@ TEST(CliExperiment, MergedShardsEqualOneRun) {
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--shard"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  const auto motion = RunCli(base + "--motion fly -o " + d.File("bad"));
+  EXPECT_EQ(motion.exit_code, 2);
+  EXPECT_NE(motion.err.find("--motion"), std::string::npos) << motion.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  // A shard run with another motion belongs to another experiment.
+  const auto errands = RunCli(base + "--jobs 1 --shard 2/3 --motion errands -o " + d.File("e2"));
+  ASSERT_EQ(errands.exit_code, 0) << errands.err;
+  const auto mixed = RunCli("experiment merge " + d.File("s1") + " " + d.File("e2") + " " +
+                            d.File("s3") + " --no-plots -o " + d.File("bad"));
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.err.find("another experiment"), std::string::npos) << mixed.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
 }
 
 TEST(CliExperiment, WritesPlotsAndAnOfflineReport) {
@@ -238,14 +253,15 @@ TEST(CliExperiment, WritesPlotsAndAnOfflineReport) {
   ASSERT_EQ(RunCli("world rasterize " + d.File("w.yaml") + " -o " + d.File("map")).exit_code, 0);
   const auto r = RunCli("experiment --world " + d.File("w.yaml") + " --map " + d.File("map") +
                         " --methods amcl --particles 500,1000 --trials 2 --max-iterations 10 "
-                        "--seed 3 -o " + d.File("out"));
+                        "--seed 3 -o " +
+                        d.File("out"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"success_vs_particles.png", "convergence.png"}) {
     EXPECT_EQ(testing::ReadFile(d.File(std::string("out/") + f)).substr(1, 3), "PNG") << f;
   }
   const std::string html = testing::ReadFile(d.File("out/report.html"));
   EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
-  EXPECT_NE(html.find("--seed 3"), std::string::npos);  // the command that produced it
+  EXPECT_NE(html.find("--seed 3"), std::string::npos);    // the command that produced it
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched: opens offline
 }
 
@@ -260,10 +276,10 @@ TEST(CliExperiment, InterruptLeavesCompleteRowsAndNoBrokenFiles) {
   ASSERT_EQ(RunCli("world generate --template paper --seed 1 -o " + d.File("w.yaml")).exit_code, 0);
   ASSERT_EQ(RunCli("world rasterize " + d.File("w.yaml") + " -o " + d.File("map")).exit_code, 0);
   // SIGINT after 4 s into a sweep that takes far longer.
-  const auto r = RunCli("experiment --world " + d.File("w.yaml") + " --map " + d.File("map") +
-                        " --methods amcl --particles 2000 --trials 200 --jobs 2 --seed 5 -o " +
-                        d.File("out") + " 2>" + d.File("err.txt") +
-                        " & pid=$!; sleep 4; kill -INT $pid; wait $pid");
+  const auto r =
+      RunCli("experiment --world " + d.File("w.yaml") + " --map " + d.File("map") +
+             " --methods amcl --particles 2000 --trials 200 --jobs 2 --seed 5 -o " + d.File("out") +
+             " 2>" + d.File("err.txt") + " & pid=$!; sleep 4; kill -INT $pid; wait $pid");
   const std::string err = testing::ReadFile(d.File("err.txt"));
   EXPECT_EQ(r.exit_code, 1) << err;
   EXPECT_NE(err.find("interrupted"), std::string::npos) << err;
