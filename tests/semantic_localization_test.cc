@@ -116,6 +116,10 @@ TEST(SemanticParams, YamlBlockOverridesAndRejectsBadInput) {
   EXPECT_NE(message("semantic:\n  epsilom: 0.5\n").find("epsilom"), std::string::npos);
   EXPECT_NE(message("semantic:\n  measurement: {clutter_weight: 0}\n").find("clutter_weight"),
             std::string::npos);
+  // rival_min_weight 0 turns rival tracking off; above 1 is nonsense.
+  EXPECT_EQ(message("semantic:\n  rival_min_weight: 0\n"), "");
+  EXPECT_NE(message("semantic:\n  rival_min_weight: 1.5\n").find("rival_min_weight"),
+            std::string::npos);
   // The AMCL reader skips the semantic block of the same file.
   EXPECT_NO_THROW(ParseAmclParams("max_particles: 3000\nsemantic:\n  epsilon: 0.5\n", "p.yaml"));
 }
