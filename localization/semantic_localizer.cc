@@ -19,6 +19,12 @@ constexpr double kEstimateJumpM = 1.0;
 constexpr double kRefineStepRad = 0.02;
 constexpr int kRefineSteps = 3;
 constexpr size_t kMaxTwins = 64;
+// How far a refined pose can move from where it started (kRefineSteps coarse steps of two
+// 0.05 m cells, plus one fine step).
+constexpr double kRefineReachM = 0.35;
+// The log odds given to a hypothesis whose pose is impossible (no free cell near it): far
+// beyond any twin_told_apart_log_ratio in use.
+constexpr double kImpossibleLogOdds = 1000.0;
 
 }  // namespace
 
@@ -183,8 +189,8 @@ void SemanticLocalizer::OpenRivals(const Amcl& filter, const Pose2& estimate) {
   }
 }
 
-void SemanticLocalizer::CommonBeams(const Amcl& filter, const Pose2& x, const Pose2& y) {
-  const ScanBeams& beams = filter.last_beams();
+void SemanticLocalizer::CommonBeams(const Evidence& e, const Pose2& x, const Pose2& y) {
+  const ScanBeams& beams = *e.beams;
   const OccupancyGrid& g = map_->grid;
   auto known = [&](const Pose2& pose, size_t k) {
     const CellIndex c = g.WorldToCell(pose.Transform({beams.end_x_m[k], beams.end_y_m[k]}));
@@ -198,10 +204,10 @@ void SemanticLocalizer::CommonBeams(const Amcl& filter, const Pose2& x, const Po
   }
 }
 
-double SemanticLocalizer::LogLikelihoodOnCommonBeams(const Amcl& filter, const Pose2& x) const {
-  // The filter's likelihood field (likelihood_field_model.h) on the last update's beams.
-  const AmclParams& p = filter.params();
-  const ScanBeams& beams = filter.last_beams();
+double SemanticLocalizer::LogLikelihoodOnCommonBeams(const AmclParams& p, const Evidence& e,
+                                                     const Pose2& x) const {
+  // The filter's likelihood field (likelihood_field_model.h) on the update's beams.
+  const ScanBeams& beams = *e.beams;
   const OccupancyGrid& g = map_->grid;
   const bool product = p.laser_model_type == LaserModelType::kLikelihoodFieldProb;
   const double inv_2s2 = 1.0 / (2.0 * p.laser_sigma_hit * p.laser_sigma_hit);
@@ -218,13 +224,11 @@ double SemanticLocalizer::LogLikelihoodOnCommonBeams(const Amcl& filter, const P
     sum += product ? std::log(pz) : pz * pz * pz;
   }
   double ll = product ? sum : std::log1p(sum);
-  if (params_.measurement_model) {
-    ll += proposal_.model().FrameLogLikelihood(proposal_.observations(), x);
-  }
+  if (params_.measurement_model) ll += proposal_.model().FrameLogLikelihood(e.frame, x);
   return ll;
 }
 
-Pose2 SemanticLocalizer::Refine(const Amcl& filter, const Pose2& x) const {
+Pose2 SemanticLocalizer::Refine(const AmclParams& p, const Evidence& e, const Pose2& x) const {
   // Coarse to fine: steps of two cells and 0.04 rad over +-3 steps, then one cell and 0.02
   // rad around the best.
   const double cell = map_->grid.resolution_m;
@@ -238,7 +242,7 @@ Pose2 SemanticLocalizer::Refine(const Amcl& filter, const Pose2& x) const {
         for (int k = -n; k <= n; ++k) {
           const Pose2 c{centre.x + i * scale * cell, centre.y + j * scale * cell,
                         NormalizeAngle(centre.yaw_rad + k * scale * kRefineStepRad)};
-          const double ll = LogLikelihoodOnCommonBeams(filter, c);
+          const double ll = LogLikelihoodOnCommonBeams(p, e, c);
           if (ll > best_ll) {
             best_ll = ll;
             best = c;
@@ -250,15 +254,72 @@ Pose2 SemanticLocalizer::Refine(const Amcl& filter, const Pose2& x) const {
   return best;
 }
 
+bool SemanticLocalizer::NearFreeCell(const Vec2& p) const {
+  const OccupancyGrid& g = map_->grid;
+  const CellIndex c = g.WorldToCell(p);
+  const int r = static_cast<int>(std::ceil(kRefineReachM / g.resolution_m));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (dx * dx + dy * dy > r * r) continue;
+      if (g.Inside(c.x + dx, c.y + dy) && CellFree(g.At(c.x + dx, c.y + dy))) return true;
+    }
+  }
+  return false;
+}
+
+double SemanticLocalizer::EvidenceLogOdds(const AmclParams& p, const Evidence& e, const Pose2& x,
+                                          const Pose2& y, Pose2* y_fit) {
+  // A twin pose with no free cell within the refinement's reach is inside a wall or off the
+  // map: the robot cannot be (or have been) there.
+  if (!NearFreeCell(y.Position())) {
+    if (y_fit) *y_fit = y;
+    return -kImpossibleLogOdds;
+  }
+  CommonBeams(e, x, y);
+  const Pose2 fit = Refine(p, e, y);
+  if (y_fit) *y_fit = fit;
+  return LogLikelihoodOnCommonBeams(p, e, fit) - LogLikelihoodOnCommonBeams(p, e, Refine(p, e, x));
+}
+
+double SemanticLocalizer::ReplayLogOdds(const AmclParams& p, const Pose2& t) {
+  double sum = 0.0;
+  for (const PastUpdate& u : history_) {
+    sum += EvidenceLogOdds(p, {&u.beams, u.frame}, u.estimate, t.Compose(u.estimate));
+  }
+  return sum;
+}
+
+void SemanticLocalizer::RememberUpdate(const Amcl& filter, const Pose2& estimate) {
+  if (params_.twin_history_updates <= 0) return;
+  PastUpdate u;
+  u.estimate = estimate;
+  u.beams = filter.last_beams();
+  for (const SemanticObservation& z : proposal_.observations()) {
+    SemanticObservation kept = z;
+    kept.points_base.clear();
+    u.frame.push_back(std::move(kept));
+  }
+  history_.push_back(std::move(u));
+  while (history_.size() > static_cast<size_t>(params_.twin_history_updates)) {
+    history_.pop_front();
+  }
+}
+
 void SemanticLocalizer::GuardTwins(Amcl& filter) {
   if (!symmetries_ || filter.max_weight() < kGuardMaxWeight) return;
   Pose2 estimate = filter.estimate();
   if (tracking_ && PositionError(estimate, last_estimate_) > kEstimateJumpM) {
     twins_.clear();
     told_apart_.clear();
+    history_.clear();
   }
   tracking_ = true;
+  const size_t before = twins_.size();
   OpenTwins(estimate);
+  const AmclParams& p = filter.params();
+  for (size_t k = before; k < twins_.size() && !history_.empty(); ++k) {
+    twins_[k].log_odds += ReplayLogOdds(p, twins_[k].transform);
+  }
   OpenRivals(filter, estimate);
 
   // The evidence of this update: each hypothesis and the estimate at their best fit nearby.
@@ -268,12 +329,10 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
   // followed its own best fit would random-walk off the copy.
   // A rival, with no exact transform, follows its refined fit.
   const Pose2 inverse_estimate = InversePose(estimate);
+  const Evidence now = CurrentEvidence(filter);
   for (TwinHypothesis& t : twins_) {
-    const Pose2 twin = t.transform.Compose(estimate);
-    CommonBeams(filter, estimate, twin);
-    const Pose2 fit = Refine(filter, twin);
-    t.log_odds += LogLikelihoodOnCommonBeams(filter, fit) -
-                  LogLikelihoodOnCommonBeams(filter, Refine(filter, estimate));
+    Pose2 fit;
+    t.log_odds += EvidenceLogOdds(p, now, estimate, t.transform.Compose(estimate), &fit);
     if (t.rival) t.transform = fit.Compose(inverse_estimate);
   }
   for (size_t k = 0; k < twins_.size();) {
@@ -311,12 +370,14 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
     }
     moved.push_back({back, -l, twins_[best].rival});
     for (Pose2& c : told_apart_) c = c.Compose(back);
+    for (PastUpdate& u : history_) u.estimate = t.Compose(u.estimate);
     twins_ = std::move(moved);
     filter.SetParticles(poses);
     estimate = t.Compose(estimate);
     ++stats_.twin_switches;
   }
   last_estimate_ = estimate;
+  RememberUpdate(filter, estimate);
 }
 
 }  // namespace semloc

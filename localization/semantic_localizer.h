@@ -35,10 +35,16 @@
 //                  odds the clusters' weight ratio and their pose their own refined fit,
 //                  so a place the filter was unsure of (the far end of a corridor, a room
 //                  turned by 90 degrees) is not forgotten when resampling thins it out.
+//                  A twin opened after the guard started (the robot walked out of a room
+//                  into a corridor that has copies) starts from the evidence of the last
+//                  twin_history_updates updates replayed at its images of the past
+//                  estimates, not from even odds.
 #pragma once
 
+#include <deque>
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "localization/amcl_filter.h"
@@ -103,12 +109,29 @@ class SemanticLocalizer {
   void OpenRivals(const Amcl& filter, const Pose2& estimate);
   // Whether transform t puts the estimate within twin_separation_m of a hypothesis in `list`.
   bool Covered(const std::vector<Pose2>& list, const Pose2& t, const Pose2& estimate) const;
-  // The beams of the last update that end on known map cells at both x and y.
-  void CommonBeams(const Amcl& filter, const Pose2& x, const Pose2& y);
-  // The laser (on those beams) and semantic log-likelihood of the current update at x.
-  double LogLikelihoodOnCommonBeams(const Amcl& filter, const Pose2& x) const;
+  // One update's evidence: its laser beams and camera frame.
+  struct Evidence {
+    const ScanBeams* beams = nullptr;
+    std::span<const SemanticObservation> frame;
+  };
+  Evidence CurrentEvidence(const Amcl& filter) const {
+    return {&filter.last_beams(), proposal_.observations()};
+  }
+  // The beams of `e` that end on known map cells at both x and y.
+  void CommonBeams(const Evidence& e, const Pose2& x, const Pose2& y);
+  // The laser (on those beams, the filter's model `p`) and semantic log-likelihood of `e` at x.
+  double LogLikelihoodOnCommonBeams(const AmclParams& p, const Evidence& e, const Pose2& x) const;
   // x moved to the best pose (on the common beams) within about 0.3 m and 0.12 rad of it.
-  Pose2 Refine(const Amcl& filter, const Pose2& x) const;
+  Pose2 Refine(const AmclParams& p, const Evidence& e, const Pose2& x) const;
+  // The log odds that `e` gives twin pose y against estimate x, each refined (y's refined
+  // pose into y_fit when given); an impossible y (no free map cell near it) is told apart.
+  double EvidenceLogOdds(const AmclParams& p, const Evidence& e, const Pose2& x, const Pose2& y,
+                         Pose2* y_fit = nullptr);
+  bool NearFreeCell(const Vec2& p) const;
+  // A twin opened now has missed the updates before: their evidence (kept in history_) for
+  // the transform t, with the twin's past poses t applied to the past estimates.
+  double ReplayLogOdds(const AmclParams& p, const Pose2& t);
+  void RememberUpdate(const Amcl& filter, const Pose2& estimate);
 
   // (f) a twin: the map transform taking the estimate to it (identical rooms are copies of
   // each other under one rigid transform, which holds as the robot moves; fixed from the
@@ -124,6 +147,13 @@ class SemanticLocalizer {
   std::vector<TwinHypothesis> twins_;
   std::vector<uint32_t> common_beams_;
   std::vector<Pose2> told_apart_;  // transforms of the closed hypotheses
+  // The last twin_history_updates updates of the tracked estimate (cleared when it jumps).
+  struct PastUpdate {
+    Pose2 estimate;
+    ScanBeams beams;
+    std::vector<SemanticObservation> frame;  // without the points
+  };
+  std::deque<PastUpdate> history_;
   bool tracking_ = false;
   Pose2 last_estimate_;
 

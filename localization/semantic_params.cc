@@ -108,6 +108,7 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Real<P>("twin_switch_log_ratio", &P::twin_switch_log_ratio, 0.0, 1000.0, true),
       Real<P>("twin_separation_m", &P::twin_separation_m, 0.0, 1000.0, true),
       Real<P>("rival_min_weight", &P::rival_min_weight, 0.0, 1.0, false),
+      Integer<P>("twin_history_updates", &P::twin_history_updates, 0, 1000),
   };
   return fields;
 }

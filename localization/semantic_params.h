@@ -119,6 +119,11 @@ struct SemanticParams {
   // about 1 % of the particles, as many as a 10,000-particle belief keeps around a spot the
   // laser cannot rule out (KLD's 500-particle floor keeps none that small). 0 turns it off.
   double rival_min_weight = 0.01;
+  // A twin opened late (the robot left a room whose layout is unique for a corridor that
+  // has copies) is scored on this many past updates too, replayed at the twin's images of
+  // the past estimates: the room it came from speaks against the copies. 30 updates: about
+  // 7 m of travel at update_min_d 0.25 m. 0: twins start at even odds.
+  int twin_history_updates = 30;
 };
 
 // Algorithm 2 as the paper runs it (all switches off).

@@ -248,6 +248,97 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals) {
   return localizer.ReportedMaxWeight(filter);
 }
 
+// Two identical 12 m x 2 m halls, one above the other (10 m apart), with the same three
+// landmarks near their right ends: a translation by (0, 10) is a landmark symmetry there. The
+// lower hall opens at its left end into a 6 m x 6 m room; the upper one ends in a wall. A
+// robot driving from the room along the lower hall meets the symmetry near the landmarks;
+// with the history the twin in the upper hall is scored on the room it came from and told
+// apart, without it the twin is as likely as the truth.
+struct HallRun {
+  int twins_found = 0, told_apart = 0;
+  double reported_max_weight = 0.0;
+};
+
+HallRun DriveOutOfTheRoom(int history_updates) {
+  // Unknown around, as a built map is: free inside, one cell of wall around the free space.
+  OccupancyGrid g(400, 280, 0.05, Pose2{-7.0, -1.0, 0.0}, kCellUnknown);
+  auto carve = [&](double x0, double y0, double x1, double y1) {
+    for (int y = 0; y < g.height; ++y) {
+      for (int x = 0; x < g.width; ++x) {
+        const double wx = -7.0 + (x + 0.5) * 0.05, wy = -1.0 + (y + 0.5) * 0.05;
+        if (wx > x0 && wx < x1 && wy > y0 && wy < y1) g.At(x, y) = kCellFree;
+      }
+    }
+  };
+  carve(-6.0, 0.0, 0.1, 6.0);    // the room
+  carve(0.0, 0.0, 12.0, 2.0);    // the lower hall
+  carve(0.0, 10.0, 12.0, 12.0);  // the upper hall
+  OccupancyGrid walled = g;
+  for (int y = 1; y + 1 < g.height; ++y) {
+    for (int x = 1; x + 1 < g.width; ++x) {
+      if (g.At(x, y) != kCellUnknown) continue;
+      for (int d = 0; d < 4; ++d) {
+        const int nx = x + (d == 0) - (d == 1), ny = y + (d == 2) - (d == 3);
+        if (g.At(nx, ny) == kCellFree) walled.At(x, y) = kCellOccupied;
+      }
+    }
+  }
+  g = walled;
+  const auto map = MakeAmclMap(g, 2.0);
+  auto landmarks = std::make_shared<LandmarkMap>();
+  for (const double dy : {0.0, 10.0}) {
+    for (const auto& [cls, at] :
+         std::vector<std::pair<ObjectClass, Vec2>>{{ObjectClass::kChair, {8.0, 0.4}},
+                                                   {ObjectClass::kTable, {10.0, 1.6}},
+                                                   {ObjectClass::kPlant, {11.5, 0.3}}}) {
+      Landmark l;
+      l.id = -1;
+      l.cls = cls;
+      l.centroid = {at.x, at.y + dy};
+      l.length_m = l.width_m = 0.5;
+      landmarks->Add(l);
+    }
+  }
+  AmclParams ap;
+  ap.max_particles = 500;
+  Amcl filter(map, ap, 3);
+  SemanticParams sp = SemanticPlusParams();
+  sp.twin_history_updates = history_updates;
+  SemanticLocalizer localizer(landmarks, map, sp, 5);
+  localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
+  Rng rng(7);
+  amcl_testing::ScanSpec spec;
+  HallRun run;
+  for (int k = 0; k <= 48; ++k) {
+    const Pose2 truth{-3.0 + 0.25 * k, 1.0, 0.0};
+    std::vector<Pose2> poses;
+    for (int i = 0; i < 500; ++i) {
+      poses.push_back({truth.x + rng.Normal(0.0, 0.03), truth.y + rng.Normal(0.0, 0.03),
+                       rng.Normal(0.0, 0.01)});
+    }
+    filter.SetParticles(poses);
+    filter.ForceUpdate();
+    filter.Update({0.1 * k, truth, 0.0, 0.0},
+                  amcl_testing::SimulateScan(map->grid, truth, spec, rng, 0.1 * k));
+    localizer.AfterUpdate(filter);
+  }
+  run.twins_found = localizer.stats().twins_found;
+  run.told_apart = localizer.stats().twins_told_apart;
+  run.reported_max_weight = localizer.ReportedMaxWeight(filter);
+  return run;
+}
+
+TEST(TwinGuard, ATwinOpenedLateIsScoredOnThePlaceTheRobotCameFrom) {
+  const HallRun with = DriveOutOfTheRoom(30);
+  EXPECT_GE(with.twins_found, 1);
+  EXPECT_GE(with.told_apart, 1);
+  EXPECT_GT(with.reported_max_weight, 0.99);
+  const HallRun without = DriveOutOfTheRoom(0);
+  EXPECT_GE(without.twins_found, 1);
+  EXPECT_EQ(without.told_apart, 0);
+  EXPECT_LT(without.reported_max_weight, 0.7);
+}
+
 TEST(TwinGuard, ARivalClusterIsRememberedWhenResamplingThinsItOut) {
   int rivals = 0;
   const double kept = ReportedAfterThinning(0.01, &rivals);
