@@ -79,7 +79,7 @@ def plot_success(summary, out):
     ax.set_ylabel("success rate")
     ax.set_ylim(-0.03, 1.03)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="best")  # off the points, wherever they lie
     ax.set_title("Global localization success against maximum initial particles")
     res.axhline(0.0, color="black", linewidth=0.8)
     res.set_ylabel("residual")
