@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "robot/astar_planner.h"
 #include "sim/lidar.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
@@ -65,6 +66,10 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
     if (p.ambiguity_guard && !symmetries_) {
       symmetries_ = std::make_shared<const LandmarkSymmetries>(*landmarks_);
     }
+  }
+  if (options_.motion == TrialMotion::kErrands) {
+    config_space_ =
+        std::make_shared<const OccupancyGrid>(ConfigurationSpace(world_, sim_params_.robot));
   }
   camera_ = RgbdCameraParamsFor(sim_params_.robot);
   try {
@@ -144,6 +149,7 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   tp.max_iterations = options_.max_iterations;
   tp.max_sim_time_s = options_.max_sim_time_s;
   tp.motion = options_.motion;
+  tp.config_space = config_space_;
   LocalizationTrial t(world_, map_, sim_params_, p, start, trial_seed, tp);
   t.SetMethodName(method);
   if (observer) t.SetObserver(observer);

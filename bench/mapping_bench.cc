@@ -37,11 +37,7 @@ const Recording& PaperTour() {
     r.world = GenerateWorld(gp);
     r.start = {6.0, 7.0, 0.0};
     const SimulationParams sp;
-    RasterizeOptions cs;
-    cs.z_low_m = 0.0;
-    cs.z_high_m = 0.2;
-    cs.inflation_m = sp.robot.CircumscribedRadius();
-    const OccupancyGrid config_space = RasterizeWorld(r.world, cs);
+    const OccupancyGrid config_space = ConfigurationSpace(r.world, sp.robot);
     Simulation sim(r.world, sp, r.start, 11);
     sim.SetController(std::make_unique<CoverageTour>(r.world, config_space, r.start, sp.robot));
     while (sim.TimeS() < 120.0) {

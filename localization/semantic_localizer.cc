@@ -168,23 +168,17 @@ void SemanticLocalizer::OpenRivals(const Amcl& filter, const Pose2& estimate) {
   const std::vector<ParticleCluster>& clusters = filter.clusters();
   if (clusters.empty()) return;
   const double estimate_weight = clusters.front().weight;
-  std::vector<Pose2> open = TwinPoses(estimate);
-  auto near = [&](const std::vector<Pose2>& poses, const Pose2& x) {
-    for (const Pose2& q : poses) {
-      if (PositionError(q, x) < params_.twin_separation_m) return true;
-    }
-    return false;
-  };
-  std::vector<Pose2> closed;
-  for (const Pose2& t : told_apart_) closed.push_back(t.Compose(estimate));
+  const Pose2 inverse_estimate = InversePose(estimate);
+  std::vector<Pose2> open;
+  for (const TwinHypothesis& t : twins_) open.push_back(t.transform);
   for (size_t k = 1; k < clusters.size() && twins_.size() < kMaxTwins; ++k) {
     const ParticleCluster& c = clusters[k];
     if (c.weight < params_.rival_min_weight) continue;
     if (PositionError(c.mean, estimate) < params_.twin_separation_m) continue;
-    if (near(open, c.mean) || near(closed, c.mean)) continue;
-    const Pose2 t = c.mean.Compose(InversePose(estimate));
+    const Pose2 t = c.mean.Compose(inverse_estimate);
+    if (Covered(open, t, estimate) || Covered(told_apart_, t, estimate)) continue;
     twins_.push_back({t, std::log(c.weight / estimate_weight), true});
-    open.push_back(c.mean);
+    open.push_back(t);
     ++stats_.twins_found;
   }
 }
@@ -224,7 +218,9 @@ double SemanticLocalizer::LogLikelihoodOnCommonBeams(const AmclParams& p, const 
     sum += product ? std::log(pz) : pz * pz * pz;
   }
   double ll = product ? sum : std::log1p(sum);
-  if (params_.measurement_model) ll += proposal_.model().FrameLogLikelihood(e.frame, x);
+  if (params_.measurement_model) {
+    ll += proposal_.model().FrameLogLikelihood(e.frame, x, &near_landmarks_);
+  }
   return ll;
 }
 

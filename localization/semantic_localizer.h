@@ -146,7 +146,8 @@ class SemanticLocalizer {
   std::shared_ptr<const LandmarkSymmetries> symmetries_;
   std::vector<TwinHypothesis> twins_;
   std::vector<uint32_t> common_beams_;
-  std::vector<Pose2> told_apart_;  // transforms of the closed hypotheses
+  mutable std::vector<int> near_landmarks_;  // scratch of the frame likelihood in Refine
+  std::vector<Pose2> told_apart_;            // transforms of the closed hypotheses
   // The last twin_history_updates updates of the tracked estimate (cleared when it jumps).
   struct PastUpdate {
     Pose2 estimate;

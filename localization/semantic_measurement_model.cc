@@ -48,17 +48,10 @@ Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x
   const double cf = std::cos(f), sf = std::sin(f);
   int n = ClipHalfPlane(poly, 4, -sf, cf, tmp);  // bearing <= +f
   n = ClipHalfPlane(tmp, n, -sf, -cf, clipped);  // bearing >= -f
-  double area2 = 0.0, cx = 0.0, cy = 0.0;
-  for (int i = 0; i < n; ++i) {
-    const Vec2& p = clipped[i];
-    const Vec2& q = clipped[(i + 1) % n];
-    const double cross = p.x * q.y - q.x * p.y;
-    area2 += cross;
-    cx += (p.x + q.x) * cross;
-    cy += (p.y + q.y) * cross;
-  }
-  if (std::abs(area2) < 1e-6) return c;
-  return {cx / (3.0 * area2), cy / (3.0 * area2)};
+  // A sliver (under 0.5 mm^2) is as good as out of view.
+  const std::span<const Vec2> inside(clipped, static_cast<size_t>(n));
+  if (n < 3 || std::abs(SignedArea(inside)) < 5e-7) return c;
+  return PolygonCentroid(inside);
 }
 
 SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const LandmarkMap> landmarks,

@@ -49,8 +49,11 @@ class SemanticMeasurementModel {
   // how many landmarks pin the pose down.
   int SupportingDetections(std::span<const SemanticObservation> frame, const Pose2& x,
                            double min_log_ratio) const;
-  // The sum over the frame's detections and the miss terms at x.
+  // The sum over the frame's detections and the miss terms at x. The second form reuses
+  // *near_buffer for the landmarks near x (no allocation in a caller's loop over poses).
   double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x) const;
+  double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x,
+                            std::vector<int>* near_buffer) const;
   // Adds FrameLogLikelihood of every particle to log_likelihood[i].
   void AddLogLikelihoods(std::span<const SemanticObservation> frame, const ParticleSet& particles,
                          std::span<float> log_likelihood) const;
@@ -70,9 +73,6 @@ class SemanticMeasurementModel {
   const LandmarkMap& landmarks() const { return *landmarks_; }
 
  private:
-  double FrameLogLikelihood(std::span<const SemanticObservation> frame, const Pose2& x,
-                            std::vector<int>* near_buffer) const;
-
   std::shared_ptr<const LandmarkMap> landmarks_;
   std::shared_ptr<const AmclMap> map_;
   SemanticMeasurementParams params_;

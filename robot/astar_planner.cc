@@ -6,7 +6,18 @@
 #include <functional>
 #include <limits>
 
+#include "worlds/rasterize.h"
+
 namespace semloc {
+
+OccupancyGrid ConfigurationSpace(const World& world, const RobotDescription& robot) {
+  RasterizeOptions o;
+  o.resolution_m = 0.05;
+  o.z_low_m = 0.0;
+  o.z_high_m = 0.2;
+  o.inflation_m = robot.CircumscribedRadius();
+  return RasterizeWorld(world, o);
+}
 
 namespace {
 

@@ -1,5 +1,5 @@
 // A* global planner on a configuration-space occupancy grid (obstacles already inflated by the
-// robot radius, see RasterizeWorld): 8-connected, octile heuristic, unknown cells blocked, plus
+// robot radius, see ConfigurationSpace): 8-connected, octile heuristic, unknown cells blocked, plus
 // a cost that rises near obstacles so paths keep off walls (in the spirit of costmap_2d's
 // inflation layer). Hart, Nilsson & Raphael 1968; LaValle, Planning Algorithms, sec. 2.2.2.
 #pragma once
@@ -8,10 +8,18 @@
 #include <optional>
 #include <vector>
 
+#include "robot/robot_description.h"
 #include "worlds/geometry.h"
 #include "worlds/occupancy_grid.h"
+#include "worlds/world.h"
 
 namespace semloc {
+
+// The grid the planners work on: the world rasterized at 0.05 m over the heights the base
+// can hit (0-0.2 m: legs, bases and walls, not table tops) with every obstacle inflated by
+// the robot's circumscribed radius, so the robot is a point on it. The coverage tour and the
+// errands plan on it.
+OccupancyGrid ConfigurationSpace(const World& world, const RobotDescription& robot);
 
 struct AStarParams {
   // Start and goal off a traversable cell are moved to the nearest traversable cell within

@@ -7,29 +7,6 @@
 
 namespace semloc {
 
-namespace {
-
-// Area centroid of a simple polygon (shoelace formula); the vertex mean when degenerate.
-Vec2 PolygonCentroid(const Polygon& poly) {
-  double a = 0.0, cx = 0.0, cy = 0.0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % poly.size()];
-    const double cross = p.Cross(q);
-    a += cross;
-    cx += (p.x + q.x) * cross;
-    cy += (p.y + q.y) * cross;
-  }
-  if (std::abs(a) < 1e-12) {
-    Vec2 m;
-    for (const Vec2& p : poly) m = m + p;
-    return poly.empty() ? m : m * (1.0 / static_cast<double>(poly.size()));
-  }
-  return {cx / (3.0 * a), cy / (3.0 * a)};
-}
-
-}  // namespace
-
 CoverageTour::CoverageTour(const World& world, const OccupancyGrid& config_space,
                            const Pose2& start, const RobotDescription& robot,
                            const CoverageTourParams& params)

@@ -50,8 +50,7 @@ struct TourStop {
 
 class CoverageTour : public Controller {
  public:
-  // `config_space`: the robot's configuration-space grid, e.g. RasterizeWorld(world,
-  // {0.05, 0.0, 0.2, robot.CircumscribedRadius()}).
+  // `config_space`: the robot's configuration-space grid (ConfigurationSpace).
   CoverageTour(const World& world, const OccupancyGrid& config_space, const Pose2& start,
                const RobotDescription& robot, const CoverageTourParams& params = {});
 

@@ -34,8 +34,7 @@ struct ErrandParams {
 
 class ErrandController : public Controller {
  public:
-  // `config_space`: the robot's configuration-space grid, as for the coverage tour
-  // (RasterizeWorld with inflation by the robot's circumscribed radius).
+  // `config_space`: the robot's configuration-space grid (ConfigurationSpace).
   ErrandController(const OccupancyGrid& config_space, const RobotDescription& robot,
                    const ErrandParams& params = {});
 

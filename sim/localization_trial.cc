@@ -7,7 +7,6 @@
 #include "robot/wander_controller.h"
 #include "sim/scenario.h"
 #include "worlds/input_error.h"
-#include "worlds/rasterize.h"
 
 namespace semloc {
 
@@ -47,15 +46,13 @@ TrialResult LocalizationTrial::Run() {
   // every method (the paper: "the amount of robot state control is the same").
   Simulation sim(world_, sim_params_, start_, seed_);
   if (params_.motion == TrialMotion::kErrands) {
-    RasterizeOptions cs;  // the configuration space, as the coverage tour's
-    cs.z_low_m = 0.0;
-    cs.z_high_m = 0.2;
-    cs.inflation_m = sim_params_.robot.CircumscribedRadius();
     ErrandParams ep;
     ep.seed = seed_ ^ 0x3a9d;
     ep.follower.cruise_v_mps = params_.wander_cruise_v_mps;
-    sim.SetController(
-        std::make_unique<ErrandController>(RasterizeWorld(world_, cs), sim_params_.robot, ep));
+    sim.SetController(std::make_unique<ErrandController>(
+        params_.config_space ? *params_.config_space
+                             : ConfigurationSpace(world_, sim_params_.robot),
+        sim_params_.robot, ep));
   } else {
     WanderParams wp;
     wp.seed = seed_ ^ 0x3a9d;

@@ -39,6 +39,9 @@ struct TrialParams {
   int updates_after_convergence = 10;  // the estimate must hold this long to count
   double wander_cruise_v_mps = 0.2;
   TrialMotion motion = TrialMotion::kWander;
+  // errands: the world's ConfigurationSpace (astar_planner.h), shared by the trials on one
+  // world; made by the trial when null.
+  std::shared_ptr<const OccupancyGrid> config_space;
 };
 
 // What a trial hands to the caller once with the initial belief (iteration 0) and after every

@@ -141,8 +141,8 @@ class LoopingWaypoints : public Controller {
 
 LidarParams ParseLidarParams(const YamlField& f, LidarParams d) {
   f.CheckKeys({"beams", "angle_min_rad", "fov_rad", "range_min_m", "range_max_m", "rate_hz",
-               "height_m", "mount", "sigma_range_m", "sigma_range_fraction",
-               "proportional_noise", "dropout_prob", "spurious_prob"});
+               "height_m", "mount", "sigma_range_m", "sigma_range_fraction", "proportional_noise",
+               "dropout_prob", "spurious_prob"});
   d.beams = static_cast<int>(f.GetInt("beams", d.beams));
   d.angle_min_rad = f.GetDouble("angle_min_rad", d.angle_min_rad);
   d.fov_rad = f.GetDouble("fov_rad", d.fov_rad);
@@ -222,8 +222,8 @@ Pose2 DrawFreePose(const World& world, const PhysicsWorld& physics, Rng& rng, do
 }
 
 std::unique_ptr<Simulation> MakeWanderingSimulation(const World& world,
-                                                    const SimulationParams& params,
-                                                    uint64_t seed, uint64_t pose_stream) {
+                                                    const SimulationParams& params, uint64_t seed,
+                                                    uint64_t pose_stream) {
   const PhysicsWorld probe(world, params.robot);
   Rng rng(seed, pose_stream);
   const Pose2 start = DrawFreePose(world, probe, rng);
@@ -249,11 +249,7 @@ std::unique_ptr<Controller> MakeController(const Scenario& s, const Pose2& start
       return std::make_unique<WaypointFollower>(std::move(path), s.sim.robot, c.follower);
     }
     case ControllerType::kTour: {
-      RasterizeOptions ro;
-      ro.z_low_m = 0.0;
-      ro.z_high_m = 0.2;
-      ro.inflation_m = s.sim.robot.CircumscribedRadius();
-      const OccupancyGrid cspace = RasterizeWorld(s.world, ro);
+      const OccupancyGrid cspace = ConfigurationSpace(s.world, s.sim.robot);
       return std::make_unique<CoverageTour>(s.world, cspace, start, s.sim.robot, c.tour);
     }
     case ControllerType::kCommands:

@@ -21,11 +21,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   Rng start_rng(p.seed, 0x3a9);
   const Pose2 start = DrawFreePose(world, probe, start_rng, 0.1);
   Simulation sim(world, sp, start, p.seed);
-  RasterizeOptions cs;
-  cs.z_low_m = 0.0;
-  cs.z_high_m = 0.2;
-  cs.inflation_m = sp.robot.CircumscribedRadius();
-  const OccupancyGrid cspace = RasterizeWorld(world, cs);
+  const OccupancyGrid cspace = ConfigurationSpace(world, sp.robot);
   auto tour_owner = std::make_unique<CoverageTour>(world, cspace, start, sp.robot);
   const CoverageTour* tour = tour_owner.get();
   sim.SetController(std::move(tour_owner));

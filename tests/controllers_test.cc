@@ -46,10 +46,6 @@ OccupancyGrid BodyGrid(const World& world, double inflation_m) {
   return RasterizeWorld(world, o);
 }
 
-OccupancyGrid ConfigSpace(const World& world, const RobotDescription& robot) {
-  return BodyGrid(world, robot.CircumscribedRadius());
-}
-
 bool FreeAt(const OccupancyGrid& g, const Vec2& p) {
   const CellIndex c = g.WorldToCell(p);
   return g.IsFree(c.x, c.y);
@@ -110,18 +106,6 @@ GeneratorParams Template(const std::string& name, int rooms = 0) {
   p.template_name = name;
   p.rooms = rooms;
   return p;
-}
-
-Vec2 Centroid(const Polygon& poly) {
-  double a = 0, cx = 0, cy = 0;
-  for (size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
-    const double c = p.Cross(q);
-    a += c;
-    cx += (p.x + q.x) * c;
-    cy += (p.y + q.y) * c;
-  }
-  return {cx / (3 * a), cy / (3 * a)};
 }
 
 // Every point of the polyline, sampled at a quarter cell, lies on a free cell.
@@ -234,10 +218,11 @@ TEST(AStar, PlanToNearestReachesTheCheapestGoal) {
 TEST(AStar, KeepsOffWallsInAGeneratedHotel) {
   const RobotDescription robot;
   const World world = GenerateWorld(Template("hotel", 6));
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   AStarPlanner planner(cspace);
   // From bedroom 0 to bedroom 5: out through a door, along the corridor, in through another.
-  const Vec2 a = Centroid(world.rooms[0].polygon), b = Centroid(world.rooms[5].polygon);
+  const Vec2 a = PolygonCentroid(world.rooms[0].polygon),
+             b = PolygonCentroid(world.rooms[5].polygon);
   const AStarPath path = planner.Plan(a, b);
   ASSERT_TRUE(path.Found());
   EXPECT_TRUE(PolylineFree(cspace, path.points));
@@ -247,13 +232,13 @@ TEST(AStar, KeepsOffWallsInAGeneratedHotel) {
 TEST(AStar, CrossesA200RoomHotel) {
   const RobotDescription robot;
   const World world = GenerateWorld(Template("hotel", 200));
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   AStarPlanner planner(cspace);
   // From the first bedroom to the last: through both wings and the spine.
-  const Vec2 a = Centroid(world.rooms.front().polygon);
+  const Vec2 a = PolygonCentroid(world.rooms.front().polygon);
   Vec2 b;
   for (const Room& r : world.rooms) {
-    if (r.type != "corridor") b = Centroid(r.polygon);
+    if (r.type != "corridor") b = PolygonCentroid(r.polygon);
   }
   const AStarPath path = planner.Plan(a, b);
   ASSERT_TRUE(path.Found());
@@ -276,7 +261,7 @@ TEST(WaypointFollower, TurnsInPlaceTowardsAWaypointBehind) {
 TEST(WaypointFollower, ReachesAGoalInThePaperWorld) {
   const RobotDescription robot;
   const World world = GenerateWorld(Template("paper"));
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   AStarPlanner planner(cspace);
   const Vec2 goal{10.5, 12.0};  // room 3, across the corridor
   Pose2 pose{3.0, 3.0, 0.0};    // room 0, beside the table
@@ -310,8 +295,8 @@ struct ErrandRun {
 // The free configuration-space pose nearest the centre of room 0, facing +x.
 Pose2 FreeStartInFirstRoom(const World& world) {
   const RobotDescription robot;
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
-  const Vec2 c = Centroid(world.rooms[0].polygon);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
+  const Vec2 c = PolygonCentroid(world.rooms[0].polygon);
   const std::optional<CellIndex> cell = AStarPlanner(cspace).SnapToTraversable(c);
   EXPECT_TRUE(cell.has_value());
   const Vec2 p = cell ? cspace.CellCentre(cell->x, cell->y) : c;
@@ -321,7 +306,7 @@ Pose2 FreeStartInFirstRoom(const World& world) {
 ErrandRun RunErrands(const World& world, const Pose2& start, uint64_t seed, double limit_s,
                      int min_goals_reached) {
   const RobotDescription robot;
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   EXPECT_TRUE(FreeAt(cspace, start.Position()));
   ErrandParams p;
   p.seed = seed;
@@ -396,7 +381,7 @@ TourRun RunTour(CoverageTour& tour, const OccupancyGrid& cspace, Pose2 pose, dou
 
 void ExpectTourCoversWorld(const World& world, const Pose2& start) {
   const RobotDescription robot;
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   CoverageTour tour(world, cspace, start, robot);
   EXPECT_TRUE(tour.UnreachableRooms().empty());
   for (const TourStop& s : tour.Stops()) {
@@ -407,7 +392,7 @@ void ExpectTourCoversWorld(const World& world, const Pose2& start) {
   EXPECT_TRUE(run.done) << "after " << run.sim_time_s << " s";
   EXPECT_TRUE(run.always_free);
   for (const Room& room : world.rooms) {
-    const Vec2 c = Centroid(room.polygon);
+    const Vec2 c = PolygonCentroid(room.polygon);
     double nearest = 1e9;
     for (const Pose2& p : run.poses) nearest = std::min(nearest, (p.Position() - c).Norm());
     EXPECT_LT(nearest, 1.0) << room.type << " " << room.id;
@@ -421,7 +406,7 @@ TEST(CoverageTour, PaperWorldPassesEveryRoomCentre) {
 
 TEST(CoverageTour, SmallHotelPassesEveryRoomCentre) {
   const World world = GenerateWorld(Template("hotel", 6));
-  const Vec2 start = Centroid(world.rooms[0].polygon);
+  const Vec2 start = PolygonCentroid(world.rooms[0].polygon);
   ExpectTourCoversWorld(world, {start.x, start.y, 1.0});
 }
 
@@ -436,7 +421,7 @@ TEST(CoverageTour, ReportsARoomWithoutADoor) {
   world.rooms.push_back({0, "office", {{0, 0}, {4, 0}, {4, 4}, {0, 4}}});
   world.rooms.push_back({1, "office", {{4, 0}, {8, 0}, {8, 4}, {4, 4}}});
   const RobotDescription robot;
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   CoverageTour tour(world, cspace, {1.0, 1.0, 0.0}, robot);
   ASSERT_EQ(tour.UnreachableRooms(), std::vector<int>{1});
   ASSERT_EQ(tour.Stops().size(), 1u);
@@ -449,7 +434,7 @@ TEST(CoverageTour, ReportsARoomWithoutADoor) {
 TEST(CoverageTour, SkipsStopsWhenTheRobotIsHeld) {
   const RobotDescription robot;
   const World world = GenerateWorld(Template("paper"));
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   CoverageTourParams p;
   p.stall_timeout_s = 5.0;
   p.max_replans_per_stop = 1;
@@ -465,7 +450,7 @@ TEST(CoverageTour, SkipsStopsWhenTheRobotIsHeld) {
 TEST(CoverageTour, IsDeterministic) {
   const RobotDescription robot;
   const World world = GenerateWorld(Template("hotel", 6));
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   CoverageTour a(world, cspace, {2.0, 2.0, 0.0}, robot), b(world, cspace, {2.0, 2.0, 0.0}, robot);
   ASSERT_EQ(a.Stops().size(), b.Stops().size());
   for (size_t i = 0; i < a.Stops().size(); ++i) {
@@ -487,7 +472,7 @@ struct WanderRun {
 WanderRun RunWander(const World& world, Pose2 pose, uint64_t seed, double duration_s,
                     WanderParams p = {}) {
   const RobotDescription robot;
-  const OccupancyGrid cspace = ConfigSpace(world, robot);
+  const OccupancyGrid cspace = ConfigurationSpace(world, robot);
   const OccupancyGrid body = BodyGrid(world, 0.0);  // what the lidar sees
   p.seed = seed;
   WanderController wander(robot, p);

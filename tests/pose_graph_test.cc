@@ -216,11 +216,7 @@ TEST(PoseGraphMapping, PaperWorldMapStaysAccurate) {
   const Pose2 start{6.0, 7.0, 0.0};
   SimulationParams sp;
   sp.lidar = LidarParamsFor(sp.robot);
-  RasterizeOptions cs;
-  cs.z_low_m = 0.0;
-  cs.z_high_m = 0.2;
-  cs.inflation_m = sp.robot.CircumscribedRadius();
-  const OccupancyGrid config_space = RasterizeWorld(world, cs);
+  const OccupancyGrid config_space = ConfigurationSpace(world, sp.robot);
   Simulation sim(world, sp, start, 5);
   sim.SetController(std::make_unique<CoverageTour>(world, config_space, start, sp.robot));
   const OccupancyGrid reference = RasterizeWorld(world);

@@ -27,7 +27,6 @@
 #include "sim/scenario.h"
 #include "sim/simulation.h"
 #include "worlds/generator.h"
-#include "worlds/rasterize.h"
 
 namespace semloc {
 namespace {
@@ -56,12 +55,8 @@ NoiseBias InPlaceMatchBias(const ScanMatcherParams& params) {
   Rng start_rng(1, 0x3a9);
   const Pose2 start = DrawFreePose(world, probe, start_rng, 0.1);
   Simulation sim(world, sp, start, 1);
-  RasterizeOptions cs;
-  cs.z_low_m = 0.0;
-  cs.z_high_m = 0.2;
-  cs.inflation_m = sp.robot.CircumscribedRadius();
   sim.SetController(
-      std::make_unique<CoverageTour>(world, RasterizeWorld(world, cs), start, sp.robot));
+      std::make_unique<CoverageTour>(world, ConfigurationSpace(world, sp.robot), start, sp.robot));
   const Lidar2D noisy_lidar(noisy);
   Rng noise_rng(5, 1);
   LaserScan noisy_scan;

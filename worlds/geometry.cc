@@ -1,14 +1,33 @@
 #include "worlds/geometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace semloc {
 
-double SignedArea(const Polygon& poly) {
+double SignedArea(std::span<const Vec2> poly) {
   double a = 0.0;
   for (size_t i = 0, n = poly.size(); i < n; ++i) a += poly[i].Cross(poly[(i + 1) % n]);
   return 0.5 * a;
+}
+
+Vec2 PolygonCentroid(std::span<const Vec2> poly) {
+  double a = 0.0, cx = 0.0, cy = 0.0;
+  for (size_t i = 0, n = poly.size(); i < n; ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % n];
+    const double cross = p.Cross(q);
+    a += cross;
+    cx += (p.x + q.x) * cross;
+    cy += (p.y + q.y) * cross;
+  }
+  if (std::abs(a) < 1e-12) {
+    Vec2 m;
+    for (const Vec2& p : poly) m = m + p;
+    return poly.empty() ? m : m * (1.0 / static_cast<double>(poly.size()));
+  }
+  return {cx / (3.0 * a), cy / (3.0 * a)};
 }
 
 bool PolygonContains(const Polygon& poly, const Vec2& p) {

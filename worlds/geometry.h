@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <span>
 #include <vector>
 
 namespace semloc {
@@ -74,7 +75,10 @@ struct Aabb {
 using Polygon = std::vector<Vec2>;
 
 // Signed area (shoelace formula); positive for counter-clockwise vertex order.
-double SignedArea(const Polygon& poly);
+double SignedArea(std::span<const Vec2> poly);
+// Area centroid (shoelace formula) of a simple polygon; the mean of its vertices when its
+// area is (numerically) zero, the origin when it has none.
+Vec2 PolygonCentroid(std::span<const Vec2> poly);
 // Even-odd point-in-polygon test.
 bool PolygonContains(const Polygon& poly, const Vec2& p);
 Aabb PolygonBounds(const Polygon& poly);
