@@ -332,6 +332,13 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
     if (t.rival) t.transform = fit.Compose(inverse_estimate);
   }
   for (size_t k = 0; k < twins_.size();) {
+    // A rival follows its own fit and may walk onto the estimate: then it is the estimate,
+    // not another place, and would hold convergence forever at its prior log odds.
+    if (twins_[k].rival && PositionError(twins_[k].transform.Compose(estimate), estimate) <
+                               params_.twin_separation_m) {
+      twins_.erase(twins_.begin() + static_cast<std::ptrdiff_t>(k));
+      continue;
+    }
     if (twins_[k].log_odds < -params_.twin_told_apart_log_ratio) {
       told_apart_.push_back(twins_[k].transform);
       twins_.erase(twins_.begin() + static_cast<std::ptrdiff_t>(k));

@@ -22,16 +22,19 @@ class YamlField;
 
 // (d) The semantic measurement model (semantic_measurement_model.h).
 struct SemanticMeasurementParams {
-  // Range and bearing noise of one detection against its landmark. The observed range (Eq.
-  // 10) is the mean distance of the object's visible points, so it differs from the distance
-  // to the landmark's centroid by up to half the object's depth (0.2-0.5 m for furniture)
-  // plus the D435's depth error (2 % at 2 m): 0.35 m. The bearing of the visible points'
-  // centroid is off the footprint centroid (a sofa seen in part from 1 m): 0.15 rad. On the
-  // paper world's start poses the simulated camera gives a range error of median -0.14 m,
-  // 16-84 % quantiles -0.46..+0.04 m, and a bearing error of -0.18..+0.06 rad
-  // (notes/semantic_results.md).
-  double range_sigma_m = 0.35;
-  double bearing_sigma_rad = 0.15;
+  // Range and bearing noise of one detection against what the model expects of its map
+  // landmark (ExpectedRange, and the bearing of VisibleCentroid: the part of the footprint
+  // inside the view). Measured in session 7 on 600 free poses of the paper world with the
+  // d435_320x240 camera and the default segmentation model, against the landmarks of its
+  // scan-matched semantic map (322 detections matched to the nearest landmark of their
+  // class): range residual median +0.03 m, 16-84 % quantiles -0.17 / +0.19 m; bearing
+  // residual median -0.01 rad, 16-84 % quantiles -0.048 / +0.024 rad. Half those widths,
+  // rounded up: 0.2 m and 0.04 rad. The tails are heavy (confusions, masks cut by
+  // occlusion: standard deviations 0.43 m and 0.23 rad); the clutter term takes them.
+  // (Before the visible-part model the bearing residual against the footprint centroid was
+  // -0.18 / +0.06 rad, hence the earlier 0.35 m and 0.15 rad, notes/semantic_results.md.)
+  double range_sigma_m = 0.2;
+  double bearing_sigma_rad = 0.04;
   // The observed range is short of the centroid distance by about this fraction of the
   // landmark's smaller footprint side (its near half is what the camera sees): expected range
   // = |landmark - x| - range_offset_fraction * min(length, width).
