@@ -24,17 +24,22 @@ class YamlField;
 struct SemanticMeasurementParams {
   // Range and bearing noise of one detection against what the model expects of its map
   // landmark (ExpectedRange, and the bearing of VisibleCentroid: the part of the footprint
-  // inside the view). Measured in session 7 on 600 free poses of the paper world with the
-  // d435_320x240 camera and the default segmentation model, against the landmarks of its
+  // inside the view), as the filter should weigh it.
+  // One frame's noise is smaller. Measured in session 7: 600 free poses of the paper world,
+  // the d435_320x240 camera, the default segmentation model, and the landmarks of the world's
   // scan-matched semantic map (322 detections matched to the nearest landmark of their
-  // class): range residual median +0.03 m, 16-84 % quantiles -0.17 / +0.19 m; bearing
-  // residual median -0.01 rad, 16-84 % quantiles -0.048 / +0.024 rad. Half those widths,
-  // rounded up: 0.2 m and 0.04 rad. The tails are heavy (confusions, masks cut by
-  // occlusion: standard deviations 0.43 m and 0.23 rad); the clutter term takes them.
-  // (Before the visible-part model the bearing residual against the footprint centroid was
-  // -0.18 / +0.06 rad, hence the earlier 0.35 m and 0.15 rad, notes/semantic_results.md.)
-  double range_sigma_m = 0.2;
-  double bearing_sigma_rad = 0.04;
+  // class). A Gaussian plus uniform outliers fitted by EM gives 0.18 m (94 % inliers) and
+  // 0.039 rad (91 % inliers).
+  // Those values as sigmas made the filter overconfident: 57 / 56 / 55 / 53 / 55 of 60 with
+  // 2 / 0 / 0 / 1 / 0 wrong on the paper sweep (TurtleBot3 baseline), and 52 / 53 / 51 / 51 /
+  // 53 with 6 / 3 / 4 / 5 / 3 wrong under nav2's defaults. These values give 53-55 with 2-4
+  // wrong there (notes/semantic_results.md, session 7).
+  // Consecutive frames see an object from nearly the same place, so their errors (a partial
+  // view, the map's own centroid error of ~0.08 m) repeat instead of averaging out. The
+  // wider sigmas, set in session 3 from the error against the footprint centroid (range
+  // -0.46 / +0.04 m, bearing -0.18 / +0.06 rad, 16-84 %), discount that.
+  double range_sigma_m = 0.35;
+  double bearing_sigma_rad = 0.15;
   // The observed range is short of the centroid distance by about this fraction of the
   // landmark's smaller footprint side (its near half is what the camera sees): expected range
   // = |landmark - x| - range_offset_fraction * min(length, width).

@@ -94,12 +94,12 @@ TEST(SemanticParams, PaperDefaultsAndSemanticPlusSwitches) {
 TEST(SemanticParams, YamlBlockOverridesAndRejectsBadInput) {
   const YamlField ok = YamlField::LoadString(
       "semantic:\n  epsilon: 0.5\n  heading_from_bearing: true\n  measurement:\n"
-      "    range_sigma_m: 0.3\n",
+      "    range_sigma_m: 0.2\n",
       "p.yaml");
   const SemanticParams p = ParseSemanticParams(ok["semantic"], PaperSemanticParams());
   EXPECT_DOUBLE_EQ(p.epsilon, 0.5);
   EXPECT_TRUE(p.heading_from_bearing);
-  EXPECT_DOUBLE_EQ(p.measurement.range_sigma_m, 0.3);
+  EXPECT_DOUBLE_EQ(p.measurement.range_sigma_m, 0.2);
   EXPECT_DOUBLE_EQ(p.ring_sigma_m, PaperSemanticParams().ring_sigma_m);
 
   const auto message = [](const std::string& text) {
@@ -207,8 +207,8 @@ TEST(SemanticInitialization, TwoLandmarksPinDownTheTruePose) {
     }
     return static_cast<double>(n) / init.landmark_count;
   };
-  // (a) + (b): the draws concentrate where both rings meet with both bearings right (0.55 of
-  // them here; 0.43 with the measurement model's earlier 0.35 m / 0.15 rad noise).
+  // (a) + (b): the draws concentrate where both rings meet with both bearings right (0.43 of
+  // them here; 0.55 with one frame's measured noise, 0.18 m / 0.04 rad).
   LandmarkRingProposal plus(landmarks, map, params);
   plus.SetObservations(frame);
   Rng rng(11, 2);
@@ -216,7 +216,7 @@ TEST(SemanticInitialization, TwoLandmarksPinDownTheTruePose) {
   EXPECT_EQ(init.landmark_count, 2000);
   EXPECT_EQ(init.uniform_count, 1000);
   EXPECT_FALSE(init.fallback_uniform);
-  EXPECT_GT(near_truth(init), 0.5);
+  EXPECT_GT(near_truth(init), 0.35);
 
   // The paper's Algorithm 2: whole rings, uniform headings; few particles near the truth.
   LandmarkRingProposal paper(landmarks, map, PaperSemanticParams());
