@@ -32,8 +32,8 @@ struct SemanticMeasurementParams {
   // 0.039 rad (91 % inliers).
   // Those values as sigmas made the filter overconfident: 57 / 56 / 55 / 53 / 55 of 60 with
   // 2 / 0 / 0 / 1 / 0 wrong on the paper sweep (TurtleBot3 baseline), and 52 / 53 / 51 / 51 /
-  // 53 with 6 / 3 / 4 / 5 / 3 wrong under nav2's defaults. These values give 53-55 with 2-4
-  // wrong there (notes/semantic_results.md, session 7).
+  // 53 with 6 / 3 / 4 / 5 / 3 wrong under nav2's defaults. These values give 55-56 with 0-4
+  // and 53-55 with 1-4 wrong (README, Experiments; notes/semantic_results.md, session 7).
   // Consecutive frames see an object from nearly the same place, so their errors (a partial
   // view, the map's own centroid error of ~0.08 m) repeat instead of averaging out. The
   // wider sigmas, set in session 3 from the error against the footprint centroid (range

@@ -194,10 +194,11 @@ TEST(SemanticInitialization, TwoLandmarksPinDownTheTruePose) {
   landmarks->Add(sofa);
   landmarks->Add(MakeLandmark(ObjectClass::kChair, {4.0, 4.0}));
   const Pose2 truth{9.0, 10.0, 0.3};
-  SemanticParams params = SemanticPlusParams();
-  const SemanticMeasurementModel camera(landmarks, map, params.measurement);
-  const std::vector<SemanticObservation> frame = {ObserveVisible(camera, truth, table),
-                                                  ObserveVisible(camera, truth, sofa)};
+  const SemanticParams params = SemanticPlusParams();
+  LandmarkRingProposal plus(landmarks, map, params);
+  const SemanticMeasurementModel& model = plus.model();
+  const std::vector<SemanticObservation> frame = {ObserveVisible(model, truth, table),
+                                                  ObserveVisible(model, truth, sofa)};
 
   const auto near_truth = [&](const SemanticInitialization& init) {
     int n = 0;
@@ -209,7 +210,6 @@ TEST(SemanticInitialization, TwoLandmarksPinDownTheTruePose) {
   };
   // (a) + (b): the draws concentrate where both rings meet with both bearings right (0.43 of
   // them here; 0.55 with one frame's measured noise, 0.18 m / 0.04 rad).
-  LandmarkRingProposal plus(landmarks, map, params);
   plus.SetObservations(frame);
   Rng rng(11, 2);
   const SemanticInitialization init = SampleInitialBelief(plus, *map, 3000, 2.0 / 3.0, rng);
@@ -225,7 +225,6 @@ TEST(SemanticInitialization, TwoLandmarksPinDownTheTruePose) {
   EXPECT_LT(near_truth(paper_init), 0.05);
 
   // The measurement model scores the truth above the other ring intersection (the mirror).
-  const SemanticMeasurementModel& model = plus.model();
   Pose2 mirror = truth;
   mirror.yaw_rad += M_PI;
   EXPECT_GT(model.FrameLogLikelihood(frame, truth), model.FrameLogLikelihood(frame, mirror) + 2.0);
