@@ -204,6 +204,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
                      {"twins_found", st.twins_found},
                      {"twins_told_apart", st.twins_told_apart},
                      {"twin_switches", st.twin_switches},
+                     {"grid_twins", st.grid_twins},
                      {"epsilon", sp2->epsilon},
                      {"ring_sigma_m", sp2->ring_sigma_m},
                      {"switches",

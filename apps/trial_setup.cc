@@ -66,6 +66,9 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
     if (p.ambiguity_guard && !symmetries_) {
       symmetries_ = std::make_shared<const LandmarkSymmetries>(*landmarks_);
     }
+    if (p.ambiguity_guard && p.grid_twins && !grid_symmetries_) {
+      grid_symmetries_ = std::make_shared<const GridSymmetries>(map_);
+    }
   }
   if (options_.motion == TrialMotion::kErrands) {
     config_space_ =
@@ -155,8 +158,8 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   if (observer) t.SetObserver(observer);
   std::shared_ptr<SemanticLocalizer> localizer;
   if (const SemanticParams* s = MethodSemanticParams(method)) {
-    localizer =
-        std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a, symmetries_);
+    localizer = std::make_shared<SemanticLocalizer>(landmarks_, map_, *s, trial_seed ^ 0x5e4a,
+                                                    symmetries_, grid_symmetries_);
     t.SetSemanticLocalizer(localizer, camera_);
   }
   const TrialResult r = t.Run();

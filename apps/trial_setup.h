@@ -73,6 +73,8 @@ class TrialSetup {
   std::map<std::string, SemanticParams> semantic_;  // per semantic method
   // The landmark map's symmetries, once for all trials (when a method runs the twin guard).
   std::shared_ptr<const LandmarkSymmetries> symmetries_;
+  // The occupancy grid's, likewise (grid_twins).
+  std::shared_ptr<const GridSymmetries> grid_symmetries_;
   // The robot's configuration space, once for all trials (errands).
   std::shared_ptr<const OccupancyGrid> config_space_;
   RgbdCameraParams camera_;

@@ -31,7 +31,8 @@ constexpr double kImpossibleLogOdds = 1000.0;
 SemanticLocalizer::SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmarks,
                                      std::shared_ptr<const AmclMap> map,
                                      const SemanticParams& params, uint64_t seed,
-                                     std::shared_ptr<const LandmarkSymmetries> symmetries)
+                                     std::shared_ptr<const LandmarkSymmetries> symmetries,
+                                     std::shared_ptr<const GridSymmetries> grid_symmetries)
     : map_(map),
       params_(params),
       proposal_(std::move(landmarks), std::move(map), params),
@@ -40,6 +41,9 @@ SemanticLocalizer::SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmark
   symmetries_ = symmetries
                     ? std::move(symmetries)
                     : std::make_shared<const LandmarkSymmetries>(proposal_.model().landmarks());
+  if (!params_.grid_twins) return;
+  grid_symmetries_ =
+      grid_symmetries ? std::move(grid_symmetries) : std::make_shared<const GridSymmetries>(map_);
 }
 
 bool SemanticLocalizer::NeedsFramesEveryUpdate() const {
@@ -160,6 +164,19 @@ void SemanticLocalizer::OpenTwins(const Pose2& estimate) {
     twins_.push_back({*t, 0.0});
     open.push_back(*t);
     ++stats_.twins_found;
+  }
+  if (!grid_symmetries_) return;
+  for (const Pose2& t : grid_symmetries_->transforms()) {
+    if (twins_.size() >= kMaxTwins) break;
+    if (PositionError(t.Compose(estimate), estimate) < params_.twin_separation_m) continue;
+    if (Covered(open, t, estimate) || Covered(told_apart_, t, estimate)) continue;
+    if (!grid_symmetries_->HoldsAt(t, estimate.Position())) continue;
+    const CellIndex cell = g.WorldToCell(t.Compose(estimate).Position());
+    if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) continue;
+    twins_.push_back({t, 0.0});
+    open.push_back(t);
+    ++stats_.twins_found;
+    ++stats_.grid_twins;
   }
 }
 

@@ -39,6 +39,10 @@
 //                  into a corridor that has copies) starts from the evidence of the last
 //                  twin_history_updates updates replayed at its images of the past
 //                  estimates, not from even odds.
+//                  Grid twins (grid_twins): the same for the occupancy grid's right-angle
+//                  symmetries that hold at x (grid_symmetry.h: the walls within the lidar's
+//                  range are copies both ways), so a bare corridor whose far end is its
+//                  own image turned by 180 degrees is not taken for told apart.
 #pragma once
 
 #include <deque>
@@ -48,6 +52,7 @@
 #include <vector>
 
 #include "localization/amcl_filter.h"
+#include "localization/grid_symmetry.h"
 #include "localization/landmark_map.h"
 #include "localization/landmark_ring_proposal.h"
 #include "localization/landmark_symmetry.h"
@@ -67,6 +72,7 @@ struct SemanticLocalizerStats {
   int twins_found = 0;              // (f) twin hypotheses opened
   int twins_told_apart = 0;         // (f) closed by the evidence
   int twin_switches = 0;            // (f) the belief moved to a twin
+  int grid_twins = 0;               // (f) of twins_found: from the grid's symmetries
   int late_landmark_iteration = 0;  // (g) the filter update that added the landmark part
 };
 
@@ -74,10 +80,12 @@ class SemanticLocalizer {
  public:
   // `params` must pass CheckSemanticParams.
   // `symmetries`: the landmark map's (f), found once per map and shared by every trial on
-  // it; when null and ambiguity_guard is on, found here.
+  // it; when null and ambiguity_guard is on, found here. `grid_symmetries` likewise, for
+  // grid_twins.
   SemanticLocalizer(std::shared_ptr<const LandmarkMap> landmarks,
                     std::shared_ptr<const AmclMap> map, const SemanticParams& params, uint64_t seed,
-                    std::shared_ptr<const LandmarkSymmetries> symmetries = nullptr);
+                    std::shared_ptr<const LandmarkSymmetries> symmetries = nullptr,
+                    std::shared_ptr<const GridSymmetries> grid_symmetries = nullptr);
   SemanticLocalizer(const SemanticLocalizer&) = delete;
   SemanticLocalizer& operator=(const SemanticLocalizer&) = delete;
 
@@ -144,6 +152,7 @@ class SemanticLocalizer {
     bool rival = false;
   };
   std::shared_ptr<const LandmarkSymmetries> symmetries_;
+  std::shared_ptr<const GridSymmetries> grid_symmetries_;
   std::vector<TwinHypothesis> twins_;
   std::vector<uint32_t> common_beams_;
   mutable std::vector<int> near_landmarks_;  // scratch of the frame likelihood in Refine

@@ -1,0 +1,81 @@
+// The right-angle self-similarities of an occupancy grid: rigid transforms T (a rotation by a
+// multiple of 90 degrees and a translation of the map frame) that carry the walls around one
+// place onto the walls around another. They are the twins the landmark map cannot show
+// (landmark_symmetry.h): a corridor without furniture is its own copy turned by 180 degrees
+// when the building's far side is the near side turned, and the stretches of a hotel corridor
+// are copies of each other shifted by the room pitch. Where T holds at the robot's estimate
+// x, the lidar cannot tell x from T x, and unless the camera sees a landmark that differs,
+// nothing can until the robot moves (issue 6, f).
+//
+// Found once per map. Candidates: the occupied cells, pooled to coarse_resolution_m, are
+// cross-correlated (OpenCV's DFT, the correlation theorem) with their own image under each of
+// the four right-angle rotations, the identity excepted; each local maximum of the overlap of
+// at least min_overlap_fraction of the occupied cells is a candidate (at most
+// max_candidates_per_rotation per rotation, max_candidates in all). The translation found at
+// the coarse resolution is then refined on the map's distance field.
+//
+// T holds at a point p (HoldsAt) when the occupied cells within verify_radius_m of p land,
+// under T, within match_tolerance_m of an occupied cell for at least min_match_fraction of
+// them, and the same holds back from T p under the inverse: the walls around the two places
+// are copies both ways. A room whose furniture stands in the grid (a sofa, a wardrobe) is no
+// copy of a room with other furniture.
+//
+// Right angles only: the procedural buildings are axis-aligned, and so are most maps of real
+// buildings drawn in their own frame. A map turned by another angle has only its translations.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "localization/amcl_map.h"
+#include "worlds/geometry.h"
+
+namespace semloc {
+
+struct GridSymmetryParams {
+  // Pooling for the correlation: two 0.05 m cells, coarse enough that a wall one cell off in
+  // a scan-matched map still overlaps, fine enough to keep the walls apart.
+  double coarse_resolution_m = 0.1;
+  // A candidate carries at least this share of all occupied cells onto occupied cells: a
+  // corridor and the rooms along it (a fifth of a small building's walls).
+  double min_overlap_fraction = 0.15;
+  int max_candidates_per_rotation = 24;
+  int max_candidates = 64;
+  // The neighbourhood that must be a copy: the TurtleBot3 lidar's 3.5 m range.
+  double verify_radius_m = 3.5;
+  // Two cells: the wall error of a scan-matched map (README, Mapping).
+  double match_tolerance_m = 0.1;
+  // Share of the occupied cells that must land on walls both ways, and the fewest cells that
+  // make a neighbourhood (an open hall shows the lidar almost nothing). A 4 x 4 m room whose
+  // 1 m door is elsewhere matches 0.94 (tests/grid_symmetry_test.cc): no copy.
+  double min_match_fraction = 0.96;
+  int min_cells = 40;
+};
+
+class GridSymmetries {
+ public:
+  explicit GridSymmetries(std::shared_ptr<const AmclMap> map,
+                          const GridSymmetryParams& params = {});
+
+  // Each candidate T as a pose: T.Compose(x) is the twin of x. The identity is never one.
+  const std::vector<Pose2>& transforms() const { return transforms_; }
+  // Whether t (any rigid transform) maps the walls around p onto walls around t p, and back.
+  bool HoldsAt(const Pose2& t, const Vec2& p) const;
+  // The share of the occupied cells within verify_radius_m of p that t carries within
+  // match_tolerance_m of an occupied cell, and how many cells there are.
+  double MatchedFraction(const Pose2& t, const Vec2& p, int* cells) const;
+
+ private:
+  void FindCandidates();
+  // The translation of t moved by up to two coarse cells to where the occupied cells land
+  // closest to walls (the DFT peak is only as fine as the coarse grid).
+  Pose2 RefineTranslation(const Pose2& t) const;
+  double MisfitM(const Pose2& t) const;
+
+  std::shared_ptr<const AmclMap> map_;
+  GridSymmetryParams params_;
+  std::vector<Vec2> occupied_;  // centres of the occupied cells
+  std::vector<Pose2> transforms_;
+};
+
+}  // namespace semloc

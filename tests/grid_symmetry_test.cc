@@ -1,0 +1,128 @@
+// GridSymmetries (localization/grid_symmetry.h) on grids drawn by hand: the transforms it
+// finds are the ones the drawing has, and they hold where the walls are copies.
+#include "localization/grid_symmetry.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "localization/amcl_map.h"
+
+namespace semloc {
+namespace {
+
+constexpr double kRes = 0.05;
+
+// A free grid of w x h metres with walls drawn as axis-aligned boxes (metres).
+struct Drawing {
+  OccupancyGrid grid;
+  Drawing(double w, double h)
+      : grid(static_cast<int>(w / kRes), static_cast<int>(h / kRes), kRes, Pose2{-1.0, -2.0, 0.0},
+             kCellFree) {}
+  void Box(double x0, double y0, double x1, double y1) {
+    const Vec2 o = grid.origin.Position();
+    for (int y = 0; y < grid.height; ++y) {
+      for (int x = 0; x < grid.width; ++x) {
+        const Vec2 c = grid.CellCentre(x, y);
+        if (c.x - o.x >= x0 && c.x - o.x <= x1 && c.y - o.y >= y0 && c.y - o.y <= y1) {
+          grid.At(x, y) = kCellOccupied;
+        }
+      }
+    }
+  }
+  // A 4 x 4 m room with its lower-left corner at (x, y), 0.1 m walls, a 1 m door in the
+  // bottom wall starting door_x from the left.
+  void Room(double x, double y, double door_x) {
+    Box(x, y + 3.9, x + 4.0, y + 4.0);
+    Box(x, y, x + 0.1, y + 4.0);
+    Box(x + 3.9, y, x + 4.0, y + 4.0);
+    Box(x, y, x + door_x, y + 0.1);
+    Box(x + door_x + 1.0, y, x + 4.0, y + 0.1);
+  }
+  std::shared_ptr<const AmclMap> Map() const { return MakeAmclMap(grid, 2.0); }
+};
+
+Vec2 Origin(const Drawing& d) { return d.grid.origin.Position(); }
+
+bool HasTransform(const GridSymmetries& s, double yaw, const Vec2& moves_from, const Vec2& to,
+                  double tolerance_m) {
+  for (const Pose2& t : s.transforms()) {
+    if (std::abs(NormalizeAngle(t.yaw_rad - yaw)) > 0.01) continue;
+    const Vec2 q = t.Transform(moves_from);
+    if (std::hypot(q.x - to.x, q.y - to.y) < tolerance_m) return true;
+  }
+  return false;
+}
+
+TEST(GridSymmetries, TwoIdenticalRoomsInARowAreAShiftApart) {
+  Drawing d(14.0, 6.0);
+  d.Room(1.0, 1.0, 1.5);
+  d.Room(8.0, 1.0, 1.5);  // the same room 7 m to the right
+  const GridSymmetries s(d.Map());
+  const Vec2 o = Origin(d);
+  const Vec2 in_first{o.x + 2.0, o.y + 3.0}, in_second{o.x + 9.0, o.y + 3.0};
+  EXPECT_TRUE(HasTransform(s, 0.0, in_first, in_second, 0.06));
+  // The shift holds in the rooms, both ways.
+  for (const Pose2& t : s.transforms()) {
+    if (std::abs(t.yaw_rad) < 0.01 && std::hypot(t.x - 7.0, t.y) < 0.1) {
+      EXPECT_TRUE(s.HoldsAt(t, in_first));
+      int cells = 0;
+      EXPECT_GT(s.MatchedFraction(t, in_first, &cells), 0.95);
+      EXPECT_GT(cells, 400);
+    }
+  }
+}
+
+TEST(GridSymmetries, ARoomWithADifferentDoorIsNoCopy) {
+  Drawing d(14.0, 6.0);
+  d.Room(1.0, 1.0, 0.5);
+  d.Room(8.0, 1.0, 2.5);  // door 2 m further right: the rooms differ
+  const GridSymmetries s(d.Map());
+  const Vec2 o = Origin(d);
+  const Vec2 in_first{o.x + 2.0, o.y + 3.0};
+  for (const Pose2& t : s.transforms()) EXPECT_FALSE(s.HoldsAt(t, in_first)) << t.x << " " << t.y;
+}
+
+TEST(GridSymmetries, AHalfTurnedBuildingHasTheHalfTurn) {
+  // Two rooms facing each other across a corridor, the far one the near one turned by pi (as
+  // the generators build the far side), the corridor walls between them.
+  Drawing d(10.0, 12.0);
+  d.Room(1.0, 1.0, 1.0);
+  // Near room turned by pi about the building centre (5, 6): its door is in its top wall.
+  const double cx = 5.0, cy = 6.0;
+  auto turned_box = [&](double x0, double y0, double x1, double y1) {
+    d.Box(2 * cx - x1, 2 * cy - y1, 2 * cx - x0, 2 * cy - y0);
+  };
+  turned_box(1.0, 4.9, 5.0, 5.0);
+  turned_box(1.0, 1.0, 1.1, 5.0);
+  turned_box(4.9, 1.0, 5.0, 5.0);
+  turned_box(1.0, 1.0, 2.0, 1.1);
+  turned_box(3.0, 1.0, 5.0, 1.1);
+  const Vec2 o = Origin(d);
+  const Vec2 near_room{o.x + 2.0, o.y + 2.0};
+  const Vec2 far_room{o.x + 2 * cx - 2.0, o.y + 2 * cy - 2.0};
+  const GridSymmetries s(d.Map());
+  EXPECT_TRUE(HasTransform(s, M_PI, near_room, far_room, 0.06));
+  bool held = false;
+  for (const Pose2& t : s.transforms()) held |= s.HoldsAt(t, near_room);
+  EXPECT_TRUE(held);
+  // No quarter turn: the building is 10 x 12 m with rooms of one orientation per side.
+  for (const Pose2& t : s.transforms()) {
+    if (std::abs(std::abs(NormalizeAngle(t.yaw_rad)) - M_PI / 2.0) < 0.01) {
+      EXPECT_FALSE(s.HoldsAt(t, near_room));
+    }
+  }
+}
+
+TEST(GridSymmetries, AnEmptyOrOpenMapHasNone) {
+  Drawing d(6.0, 6.0);
+  const GridSymmetries empty(d.Map());
+  EXPECT_TRUE(empty.transforms().empty());
+  d.Box(0.0, 0.0, 0.1, 0.1);  // one post: too few cells to make a neighbourhood
+  const GridSymmetries post(d.Map());
+  const Vec2 o = Origin(d);
+  for (const Pose2& t : post.transforms()) EXPECT_FALSE(post.HoldsAt(t, {o.x + 1.0, o.y + 1.0}));
+}
+
+}  // namespace
+}  // namespace semloc
