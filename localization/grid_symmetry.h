@@ -48,7 +48,7 @@ struct GridSymmetryParams {
   // Share of the occupied cells that must land on walls both ways, and the fewest cells that
   // make a neighbourhood (an open hall shows the lidar almost nothing). A 4 x 4 m room whose
   // 1 m door is elsewhere matches 0.94 (tests/grid_symmetry_test.cc): no copy.
-  double min_match_fraction = 0.96;
+  double min_match_fraction = 0.92;
   int min_cells = 40;
 };
 
