@@ -178,38 +178,63 @@ Pose2 GridSymmetries::RefineTranslation(const Pose2& t) const {
   return best;
 }
 
-double GridSymmetries::MatchedFraction(const Pose2& t, const Vec2& p, int* cells) const {
+GridSymmetries::WallView GridSymmetries::See(const Vec2& p) const {
+  // Rays every degree (6 cm apart at 3.5 m, about a cell), marched by half cells; a ray stops
+  // at the first occupied cell, and at an unknown one (the map has not seen past it).
   const OccupancyGrid& g = map_->grid;
-  const CellIndex centre = g.WorldToCell(p);
-  const int r = static_cast<int>(std::ceil(params_.verify_radius_m / g.resolution_m));
-  const double r2 = params_.verify_radius_m * params_.verify_radius_m;
-  int n = 0, hit = 0;
-  for (int y = std::max(0, centre.y - r); y <= std::min(g.height - 1, centre.y + r); ++y) {
-    for (int x = std::max(0, centre.x - r); x <= std::min(g.width - 1, centre.x + r); ++x) {
-      if (!CellOccupied(g.At(x, y))) continue;
-      const Vec2 q = g.CellCentre(x, y);
-      if ((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y) > r2) continue;
-      ++n;
-      const CellIndex image = g.WorldToCell(t.Transform(q));
-      if (g.Inside(image.x, image.y) &&
-          map_->distance_m[g.Index(image.x, image.y)] <= params_.match_tolerance_m) {
-        ++hit;
+  constexpr int kRays = 360;
+  const double step = 0.5 * g.resolution_m;
+  const int steps = static_cast<int>(params_.verify_radius_m / step);
+  WallView view{p, {}};
+  std::vector<CellIndex>& walls = view.walls;
+  for (int k = 0; k < kRays; ++k) {
+    const double a = 2.0 * M_PI * k / kRays, dx = std::cos(a) * step, dy = std::sin(a) * step;
+    for (int i = 1; i <= steps; ++i) {
+      const CellIndex c = g.WorldToCell({p.x + i * dx, p.y + i * dy});
+      if (!g.Inside(c.x, c.y)) break;
+      const int8_t v = g.At(c.x, c.y);
+      if (CellOccupied(v)) {
+        walls.push_back(c);
+        break;
       }
+      if (!CellFree(v)) break;
     }
   }
-  if (cells) *cells = n;
-  return n ? static_cast<double>(hit) / n : 0.0;
+  const auto before = [](const CellIndex& l, const CellIndex& r) {
+    return l.y != r.y ? l.y < r.y : l.x < r.x;
+  };
+  const auto same = [](const CellIndex& l, const CellIndex& r) { return l.x == r.x && l.y == r.y; };
+  std::sort(walls.begin(), walls.end(), before);
+  walls.erase(std::unique(walls.begin(), walls.end(), same), walls.end());
+  return view;
 }
 
-bool GridSymmetries::HoldsAt(const Pose2& t, const Vec2& p) const {
-  int n = 0;
-  if (MatchedFraction(t, p, &n) < params_.min_match_fraction || n < params_.min_cells) {
-    return false;
+double GridSymmetries::MatchedFraction(const Pose2& t, const WallView& view) const {
+  const int n = static_cast<int>(view.walls.size());
+  if (n < params_.min_cells) return 0.0;
+  const OccupancyGrid& g = map_->grid;
+  int hit = 0;
+  for (const CellIndex& c : view.walls) {
+    const CellIndex image = g.WorldToCell(t.Transform(g.CellCentre(c.x, c.y)));
+    if (g.Inside(image.x, image.y) &&
+        map_->distance_m[g.Index(image.x, image.y)] <= params_.match_tolerance_m) {
+      ++hit;
+    }
   }
-  const Vec2 q = t.Transform(p);
-  if (MatchedFraction(InversePose(t), q, &n) < params_.min_match_fraction ||
-      n < params_.min_cells) {
-    return false;
+  return static_cast<double>(hit) / n;
+}
+
+bool GridSymmetries::HoldsAt(const Pose2& t, const WallView& view) const {
+  if (MatchedFraction(t, view) < params_.min_match_fraction) return false;
+  return MatchedFraction(InversePose(t), See(t.Transform(view.at))) >= params_.min_match_fraction;
+}
+
+bool GridSymmetries::TwinAt(const Pose2& t, const WallView& view) const {
+  if (!HoldsAt(t, view)) return false;
+  const double d = params_.continuum_shift_m;
+  for (const Vec2& shift : {Vec2{d, 0.0}, Vec2{-d, 0.0}, Vec2{0.0, d}, Vec2{0.0, -d}}) {
+    const Pose2 moved{t.x + shift.x, t.y + shift.y, t.yaw_rad};
+    if (MatchedFraction(moved, view) >= params_.min_match_fraction) return false;
   }
   return true;
 }

@@ -14,11 +14,11 @@
 // max_candidates_per_rotation per rotation, max_candidates in all). The translation found at
 // the coarse resolution is then refined on the map's distance field.
 //
-// T holds at a point p (HoldsAt) when the occupied cells within verify_radius_m of p land,
-// under T, within match_tolerance_m of an occupied cell for at least min_match_fraction of
-// them, and the same holds back from T p under the inverse: the walls around the two places
-// are copies both ways. A room whose furniture stands in the grid (a sofa, a wardrobe) is no
-// copy of a room with other furniture.
+// T holds at a point p (HoldsAt) when the walls a lidar at p sees within verify_radius_m
+// (VisibleWalls: walls behind walls do not count) land, under T, within match_tolerance_m of
+// an occupied cell for at least min_match_fraction of them, and the same holds back from T p
+// under the inverse: what the lidar sees at the two places is a copy both ways. A room whose
+// furniture stands in the grid (a sofa, a wardrobe) is no copy of a room with other furniture.
 //
 // Right angles only: the procedural buildings are axis-aligned, and so are most maps of real
 // buildings drawn in their own frame. A map turned by another angle has only its translations.
@@ -45,11 +45,16 @@ struct GridSymmetryParams {
   double verify_radius_m = 3.5;
   // Two cells: the wall error of a scan-matched map (README, Mapping).
   double match_tolerance_m = 0.1;
-  // Share of the occupied cells that must land on walls both ways, and the fewest cells that
-  // make a neighbourhood (an open hall shows the lidar almost nothing). A 4 x 4 m room whose
-  // 1 m door is elsewhere matches 0.94 (tests/grid_symmetry_test.cc): no copy.
-  double min_match_fraction = 0.92;
+  // Share of the walls seen that must land on walls both ways, and the fewest seen wall cells
+  // that make a view (an open hall shows the lidar almost nothing). On the paper world's
+  // scan-matched map the corridor's half turn matches 0.99-1.00 all along it, shifts of the
+  // corridor by 0.4 m 0.90-0.94, every other candidate at most 0.93, and no candidate reaches
+  // 0.85 in a room (session 8).
+  double min_match_fraction = 0.97;
   int min_cells = 40;
+  // TwinAt: a shift under the paper corridor's 0.4 m shifts (0.90-0.94 there), over the 2 cm
+  // a lidar beam's noise moves a wall.
+  double continuum_shift_m = 0.3;
 };
 
 class GridSymmetries {
@@ -59,11 +64,25 @@ class GridSymmetries {
 
   // Each candidate T as a pose: T.Compose(x) is the twin of x. The identity is never one.
   const std::vector<Pose2>& transforms() const { return transforms_; }
-  // Whether t (any rigid transform) maps the walls around p onto walls around t p, and back.
-  bool HoldsAt(const Pose2& t, const Vec2& p) const;
-  // The share of the occupied cells within verify_radius_m of p that t carries within
-  // match_tolerance_m of an occupied cell, and how many cells there are.
-  double MatchedFraction(const Pose2& t, const Vec2& p, int* cells) const;
+  // The occupied cells a 360-degree lidar at p sees within verify_radius_m: the first
+  // occupied cell along each ray (a ray ends, too, at an unknown cell), each cell once.
+  struct WallView {
+    Vec2 at;
+    std::vector<CellIndex> walls;
+  };
+  WallView See(const Vec2& p) const;
+  // The share of the walls of `view` that t (any rigid transform) carries within
+  // match_tolerance_m of an occupied cell; 0 for a view of fewer than min_cells walls.
+  double MatchedFraction(const Pose2& t, const WallView& view) const;
+  // Whether t carries what the lidar sees at view.at onto what it sees at t view.at, and back
+  // (both matched fractions at least min_match_fraction).
+  bool HoldsAt(const Pose2& t, const WallView& view) const;
+  bool HoldsAt(const Pose2& t, const Vec2& p) const { return HoldsAt(t, See(p)); }
+  // Whether t holds at view.at as a copy of one place, not of a stretch of featureless wall:
+  // t moved by continuum_shift_m along either map axis must not carry the view too (a
+  // corridor seen without its ends is a copy of itself shifted along it, and that belief is
+  // the filter's spread along the corridor, not a second place).
+  bool TwinAt(const Pose2& t, const WallView& view) const;
 
  private:
   void FindCandidates();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace semloc {
 
@@ -166,11 +167,13 @@ void SemanticLocalizer::OpenTwins(const Pose2& estimate) {
     ++stats_.twins_found;
   }
   if (!grid_symmetries_) return;
+  std::optional<GridSymmetries::WallView> view;  // seen once, for the first uncovered candidate
   for (const Pose2& t : grid_symmetries_->transforms()) {
     if (twins_.size() >= kMaxTwins) break;
     if (PositionError(t.Compose(estimate), estimate) < params_.twin_separation_m) continue;
     if (Covered(open, t, estimate) || Covered(told_apart_, t, estimate)) continue;
-    if (!grid_symmetries_->HoldsAt(t, estimate.Position())) continue;
+    if (!view) view = grid_symmetries_->See(estimate.Position());
+    if (!grid_symmetries_->TwinAt(t, *view)) continue;
     const CellIndex cell = g.WorldToCell(t.Compose(estimate).Position());
     if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) continue;
     twins_.push_back({t, 0.0});

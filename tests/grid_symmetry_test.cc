@@ -65,10 +65,13 @@ TEST(GridSymmetries, TwoIdenticalRoomsInARowAreAShiftApart) {
   // The shift holds in the rooms, both ways.
   for (const Pose2& t : s.transforms()) {
     if (std::abs(t.yaw_rad) < 0.01 && std::hypot(t.x - 7.0, t.y) < 0.1) {
-      EXPECT_TRUE(s.HoldsAt(t, in_first));
-      int cells = 0;
-      EXPECT_GT(s.MatchedFraction(t, in_first, &cells), 0.95);
-      EXPECT_GT(cells, 400);
+      const GridSymmetries::WallView view = s.See(in_first);
+      EXPECT_TRUE(s.HoldsAt(t, view));
+      EXPECT_TRUE(s.TwinAt(t, view));
+      EXPECT_GT(s.MatchedFraction(t, view), 0.95);
+      // The room's inner faces, 15 m less the door in 0.05 m cells, less what a 1-degree fan
+      // misses.
+      EXPECT_GT(view.walls.size(), 200u);
     }
   }
 }
@@ -114,6 +117,34 @@ TEST(GridSymmetries, AHalfTurnedBuildingHasTheHalfTurn) {
   }
 }
 
+TEST(GridSymmetries, AFeaturelessCorridorIsACopyOfItselfButNoTwin) {
+  // A closed 20 x 2 m corridor: from its middle the lidar sees two straight walls and no end,
+  // so a shift along it carries the view onto itself, and so does the same shift moved by
+  // 0.3 m: a stretch of featureless wall, the filter's spread along it, no second place.
+  Drawing d(22.0, 6.0);
+  d.Box(1.0, 2.0, 21.0, 2.1);
+  d.Box(1.0, 3.9, 21.0, 4.0);
+  d.Box(1.0, 2.0, 1.1, 4.0);
+  d.Box(20.9, 2.0, 21.0, 4.0);
+  const GridSymmetries s(d.Map());
+  const Vec2 o = Origin(d);
+  const GridSymmetries::WallView middle = s.See({o.x + 11.0, o.y + 3.0});
+  int held = 0;
+  for (const Pose2& t : s.transforms()) {
+    if (!s.HoldsAt(t, middle)) continue;
+    ++held;
+    EXPECT_FALSE(s.TwinAt(t, middle)) << t.x << " " << t.y << " " << t.yaw_rad;
+  }
+  EXPECT_GT(held, 0);
+  // Near an end the end wall is in view: the corridor's half turn about its centre carries
+  // that end onto the other and is a twin there.
+  const Vec2 near_end{o.x + 2.5, o.y + 3.0};
+  EXPECT_TRUE(HasTransform(s, M_PI, near_end, {o.x + 19.5, o.y + 3.0}, 0.06));
+  bool twin = false;
+  for (const Pose2& t : s.transforms()) twin |= s.TwinAt(t, s.See(near_end));
+  EXPECT_TRUE(twin);
+}
+
 TEST(GridSymmetries, AnEmptyOrOpenMapHasNone) {
   Drawing d(6.0, 6.0);
   const GridSymmetries empty(d.Map());
@@ -121,7 +152,8 @@ TEST(GridSymmetries, AnEmptyOrOpenMapHasNone) {
   d.Box(0.0, 0.0, 0.1, 0.1);  // one post: too few cells to make a neighbourhood
   const GridSymmetries post(d.Map());
   const Vec2 o = Origin(d);
-  for (const Pose2& t : post.transforms()) EXPECT_FALSE(post.HoldsAt(t, {o.x + 1.0, o.y + 1.0}));
+  for (const Pose2& t : post.transforms())
+    EXPECT_FALSE(post.HoldsAt(t, Vec2{o.x + 1.0, o.y + 1.0}));
 }
 
 }  // namespace

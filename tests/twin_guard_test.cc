@@ -201,14 +201,16 @@ std::shared_ptr<const AmclMap> SymmetricHall() {
 // The belief holds two clusters, 70 % at the truth and 30 % at its image, then resampling
 // thins the second out: with rival tracking the guard remembers it and Max_weight stays at
 // the estimate's share, since nothing seen since tells the two apart; without, the filter
-// reports certainty.
-double ReportedAfterThinning(double rival_min_weight, int* rivals) {
+// reports certainty. The hall is its own half turn, which grid twins find in the map alone;
+// they are off unless asked for, so that the rival memory is measured by itself.
+double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twins = false) {
   const auto map = SymmetricHall();
   AmclParams ap;
   ap.max_particles = 2000;
   Amcl filter(map, ap, 3);
   SemanticParams sp = SemanticPlusParams();
   sp.rival_min_weight = rival_min_weight;
+  sp.grid_twins = grid_twins;
   SemanticLocalizer localizer(std::make_shared<const LandmarkMap>(), map, sp, 5);
   localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
   const Pose2 truth{2.0, 1.0, 0.0}, image{6.0, 1.0, M_PI};
@@ -304,6 +306,9 @@ HallRun DriveOutOfTheRoom(int history_updates) {
   Amcl filter(map, ap, 3);
   SemanticParams sp = SemanticPlusParams();
   sp.twin_history_updates = history_updates;
+  // The landmark twin's history is measured by itself: the halls' ends are also copies of
+  // each other turned by pi, a grid twin opened near the end of the drive.
+  sp.grid_twins = false;
   SemanticLocalizer localizer(landmarks, map, sp, 5);
   localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
   Rng rng(7);
@@ -347,6 +352,15 @@ TEST(TwinGuard, ARivalClusterIsRememberedWhenResamplingThinsItOut) {
   const double forgotten = ReportedAfterThinning(0.0, &rivals);
   EXPECT_EQ(rivals, 0);
   EXPECT_GT(forgotten, 0.99);
+}
+
+TEST(TwinGuard, TheGridsHalfTurnIsATwinWithoutAnyRival) {
+  // The same thinned belief with no rival tracking: the hall's half turn, found in the grid,
+  // holds at the truth, so the guard reports the even odds the lidar leaves.
+  int twins = 0;
+  const double reported = ReportedAfterThinning(0.0, &twins, /*grid_twins=*/true);
+  EXPECT_EQ(twins, 1);
+  EXPECT_NEAR(reported, 0.5, 0.1);
 }
 
 }  // namespace
