@@ -40,9 +40,10 @@
 //                  twin_history_updates updates replayed at its images of the past
 //                  estimates, not from even odds.
 //                  Grid twins (grid_twins): the same for the occupancy grid's right-angle
-//                  symmetries that hold at x (grid_symmetry.h: the walls within the lidar's
-//                  range are copies both ways), so a bare corridor whose far end is its
-//                  own image turned by 180 degrees is not taken for told apart.
+//                  symmetries that hold at x (grid_symmetry.h: the walls a lidar sees
+//                  within its range are copies both ways, and not of a featureless stretch),
+//                  so a bare corridor that is its own image turned by 180 degrees is not
+//                  taken for told apart.
 #pragma once
 
 #include <deque>

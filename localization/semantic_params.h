@@ -111,10 +111,10 @@ struct SemanticParams {
   // map's symmetries, landmark_symmetry.h) are kept as hypotheses beside the filter, and
   // Max_weight stays below 0.99 until the updates tell them apart (semantic_localizer.h).
   bool ambiguity_guard = false;
-  // The guard's twins from the occupancy grid too (grid_symmetry.h): places whose walls are a
-  // copy of the estimate's within the lidar's range, such as a bare corridor and its image in
-  // a building whose far side is the near side turned by 180 degrees. Landmark symmetries
-  // cannot see those: nothing of the camera's is there. Only with ambiguity_guard.
+  // The guard's twins from the occupancy grid too (grid_symmetry.h): places where what a
+  // 3.5 m lidar sees is a copy of what it sees at the estimate, such as a bare corridor and its
+  // image in a building whose far side is the near side turned by 180 degrees. Landmark
+  // symmetries cannot see those: nothing of the camera's is there. Only with ambiguity_guard.
   bool grid_twins = false;
   // A twin is told apart when the updates have made it this much less likely than the
   // estimate (log odds; 6.9: 1000 to 1, so that three twins left at that level hold the
