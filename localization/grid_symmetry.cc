@@ -11,8 +11,12 @@ namespace {
 
 // Coarse cells a peak must be from a kept one (0.5 m at 0.1 m), and from the identity.
 constexpr int kPeakSeparationCells = 5;
-// Every stride-th occupied cell scores a candidate's translation refinement.
+// Every stride-th occupied cell scores a candidate's translation refinement: every third,
+// and no more than kRefineCells in all, so that a large map costs no more than a small one:
+// the standard error of a mean of 8,000 distances capped at 0.2 m is under 2 mm, against the
+// centimetres by which a one-cell shift of a candidate changes it.
 constexpr size_t kRefineStride = 3;
+constexpr size_t kRefineCells = 8000;
 
 // The coarse cell index p turned by k right angles inside a width x height grid (math
 // orientation, counter-clockwise), shifted back to non-negative indices.
@@ -150,7 +154,8 @@ double GridSymmetries::MisfitM(const Pose2& t) const {
   const double cap = 2.0 * params_.match_tolerance_m;
   double sum = 0.0;
   size_t n = 0;
-  for (size_t i = 0; i < occupied_.size(); i += kRefineStride) {
+  const size_t stride = std::max(kRefineStride, occupied_.size() / kRefineCells);
+  for (size_t i = 0; i < occupied_.size(); i += stride) {
     ++n;
     const CellIndex cell = g.WorldToCell(t.Transform(occupied_[i]));
     sum += g.Inside(cell.x, cell.y)
