@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "localization/beam_model.h"
+
 namespace semloc {
 
 namespace {
@@ -184,26 +186,22 @@ Pose2 GridSymmetries::RefineTranslation(const Pose2& t) const {
 }
 
 GridSymmetries::WallView GridSymmetries::See(const Vec2& p) const {
-  // Rays every degree (6 cm apart at 3.5 m, about a cell), marched by half cells; a ray stops
-  // at the first occupied cell, and at an unknown one (the map has not seen past it).
+  // Rays every degree (6 cm apart at 3.5 m, about a cell), cast as the beam model casts them
+  // (CastRay: to the first cell that is not free); a ray's wall is that cell when it is
+  // occupied, none when it is unknown (the map has not seen past it) or out of range.
   const OccupancyGrid& g = map_->grid;
   constexpr int kRays = 360;
-  const double step = 0.5 * g.resolution_m;
-  const int steps = static_cast<int>(params_.verify_radius_m / step);
+  const float range = static_cast<float>(params_.verify_radius_m);
+  const double into_cell = 0.01 * g.resolution_m;  // past the edge CastRay stops at
   WallView view{p, {}};
   std::vector<CellIndex>& walls = view.walls;
   for (int k = 0; k < kRays; ++k) {
-    const double a = 2.0 * M_PI * k / kRays, dx = std::cos(a) * step, dy = std::sin(a) * step;
-    for (int i = 1; i <= steps; ++i) {
-      const CellIndex c = g.WorldToCell({p.x + i * dx, p.y + i * dy});
-      if (!g.Inside(c.x, c.y)) break;
-      const int8_t v = g.At(c.x, c.y);
-      if (CellOccupied(v)) {
-        walls.push_back(c);
-        break;
-      }
-      if (!CellFree(v)) break;
-    }
+    const double a = 2.0 * M_PI * k / kRays, dx = std::cos(a), dy = std::sin(a);
+    const float r = CastRay(g, static_cast<float>(p.x), static_cast<float>(p.y),
+                            static_cast<float>(dx), static_cast<float>(dy), range);
+    if (r >= range) continue;
+    const CellIndex c = g.WorldToCell({p.x + (r + into_cell) * dx, p.y + (r + into_cell) * dy});
+    if (g.Inside(c.x, c.y) && CellOccupied(g.At(c.x, c.y))) walls.push_back(c);
   }
   const auto before = [](const CellIndex& l, const CellIndex& r) {
     return l.y != r.y ? l.y < r.y : l.x < r.x;

@@ -154,32 +154,35 @@ void SemanticLocalizer::OpenTwins(const Pose2& estimate) {
   std::vector<Pose2> open;
   for (const TwinHypothesis& t : twins_) open.push_back(t.transform);
   const OccupancyGrid& g = map_->grid;
-  for (const Pose2& found : symmetries_->transforms()) {
-    if (twins_.size() >= kMaxTwins) break;
-    if (PositionError(found.Compose(estimate), estimate) < params_.twin_separation_m) continue;
-    if (Covered(open, found, estimate) || Covered(told_apart_, found, estimate)) continue;
-    const std::optional<Pose2> t = symmetries_->FitAt(found, estimate.Position());
-    if (!t) continue;
-    const CellIndex cell = g.WorldToCell(t->Compose(estimate).Position());
-    if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) continue;
-    twins_.push_back({*t, 0.0});
-    open.push_back(*t);
-    ++stats_.twins_found;
-  }
-  if (!grid_symmetries_) return;
-  std::optional<GridSymmetries::WallView> view;  // seen once, for the first uncovered candidate
-  for (const Pose2& t : grid_symmetries_->transforms()) {
-    if (twins_.size() >= kMaxTwins) break;
-    if (PositionError(t.Compose(estimate), estimate) < params_.twin_separation_m) continue;
-    if (Covered(open, t, estimate) || Covered(told_apart_, t, estimate)) continue;
-    if (!view) view = grid_symmetries_->See(estimate.Position());
-    if (!grid_symmetries_->TwinAt(t, *view)) continue;
+  // Whether a symmetry t is a place not yet held: away from the estimate, no open or closed
+  // hypothesis there.
+  const auto unheld = [&](const Pose2& t) {
+    return PositionError(t.Compose(estimate), estimate) >= params_.twin_separation_m &&
+           !Covered(open, t, estimate) && !Covered(told_apart_, t, estimate);
+  };
+  // Opens t as a twin if its image of the estimate stands in a free cell.
+  const auto open_twin = [&](const Pose2& t) {
     const CellIndex cell = g.WorldToCell(t.Compose(estimate).Position());
-    if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) continue;
+    if (!g.Inside(cell.x, cell.y) || !CellFree(g.At(cell.x, cell.y))) return false;
     twins_.push_back({t, 0.0});
     open.push_back(t);
     ++stats_.twins_found;
-    ++stats_.grid_twins;
+    return true;
+  };
+  for (const Pose2& found : symmetries_->transforms()) {
+    if (twins_.size() >= kMaxTwins) break;
+    if (!unheld(found)) continue;
+    if (const std::optional<Pose2> t = symmetries_->FitAt(found, estimate.Position())) {
+      open_twin(*t);
+    }
+  }
+  if (!grid_symmetries_) return;
+  std::optional<GridSymmetries::WallView> view;  // seen once, for the first unheld candidate
+  for (const Pose2& t : grid_symmetries_->transforms()) {
+    if (twins_.size() >= kMaxTwins) break;
+    if (!unheld(t)) continue;
+    if (!view) view = grid_symmetries_->See(estimate.Position());
+    if (grid_symmetries_->TwinAt(t, *view) && open_twin(t)) ++stats_.grid_twins;
   }
 }
 
