@@ -1,6 +1,6 @@
 // semloc experiment --world W --map MAPDIR --methods amcl,semantic,semantic+
 //                   --particles A:B:STEP|A,B,C --trials T [--jobs J] [--shard K/N] [--seed S]
-//                   [--motion wander|errands] -o DIR
+//                   [--motion wander|errands] [--look-around] -o DIR
 // semloc experiment merge DIR... -o DIR
 #include <sys/wait.h>
 #include <unistd.h>
@@ -44,6 +44,7 @@ struct ExperimentOptions {
   int max_iterations = 200;
   double max_sim_time_s = 300.0;
   std::string motion = "wander";
+  bool look_around = false;
   bool plots = true;
 };
 
@@ -80,6 +81,7 @@ nlohmann::ordered_json PlanJson(const ExperimentPlan& plan, const ExperimentOpti
   j["max_iterations"] = o.max_iterations;
   j["max_sim_time_s"] = o.max_sim_time_s;
   j["motion"] = o.motion;
+  j["look_around"] = o.look_around;
   j["shard"] = std::to_string(plan.shard_index + 1) + "/" + std::to_string(plan.shard_count);
   return j;
 }
@@ -144,6 +146,7 @@ void RunExperiment(const ExperimentOptions& o) {
   setup.max_iterations = o.max_iterations;
   setup.max_sim_time_s = o.max_sim_time_s;
   setup.motion = ParseTrialMotion(o.motion, "--motion");
+  setup.look_around = o.look_around;
   const TrialSetup trials(setup, plan.methods);
 
   const std::vector<TrialTask> tasks = PlanTasks(plan);
@@ -220,7 +223,7 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
       throw InputError(plan_path, 0, "",
                        "belongs to another experiment than " + dirs.front() +
                            " (world, map, methods, particles, trials, seed, "
-                           "caps or motion differ)");
+                           "caps, motion or look-around differ)");
     }
     ExperimentPlan p;
     ParseShard(plan["shard"].get<std::string>(), p);
@@ -307,6 +310,9 @@ void AddExperimentCommands(CLI::App& app) {
                   "The robot's motion in every trial: wander (the paper's protocol) or errands "
                   "(A* paths to random goals across the building)")
       ->capture_default_str();
+  exp->add_flag("--look-around", o.look_around,
+                "Every trial begins with a full turn in place before the filter starts (the same "
+                "for every method); the semantic methods start from all its camera frames");
   exp->add_flag("!--no-plots", o.plots, "Write the tables only (no python3 needed)");
   exp->add_option("-o,--out", o.out, "Output directory");
 

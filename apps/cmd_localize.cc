@@ -35,6 +35,7 @@ struct LocalizeOptions {
   int max_iterations = 300;
   double max_sim_time_s = 300;
   std::string motion = "wander";
+  bool look_around = false;
   double odom_alpha = 0.02;  // log replay: noise on corrected-pose increments
   int start_scan = 0;        // log replay: index of the scan the filter starts at
   // Videos and snapshots (simulated trials).
@@ -129,6 +130,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   so.max_iterations = o.max_iterations;
   so.max_sim_time_s = o.max_sim_time_s;
   so.motion = ParseTrialMotion(o.motion, "--motion");
+  so.look_around = o.look_around;
   const TrialSetup setup(so, {o.method});
   const uint64_t trial_seed = TrialSeed(o.seed, o.trial);
   const Pose2 start = o.start.empty() ? setup.StartPose(o.trial, trial_seed) : ParseStart(o.start);
@@ -293,6 +295,9 @@ void AddLocalizeCommands(CLI::App& app) {
   loc->add_option("--motion", o.motion,
                   "Simulated trials: the robot's motion, wander or errands (as semloc experiment)")
       ->capture_default_str();
+  loc->add_flag("--look-around", o.look_around,
+                "Simulated trials: a full turn in place before the filter starts (as semloc "
+                "experiment)");
   loc->add_option("--odom-alpha", o.odom_alpha,
                   "Log replay: odometry noise (alpha1..4) on the corrected-pose increments")
       ->capture_default_str();

@@ -152,6 +152,7 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   tp.max_iterations = options_.max_iterations;
   tp.max_sim_time_s = options_.max_sim_time_s;
   tp.motion = options_.motion;
+  if (options_.look_around) tp.look_around_rad = 2.0 * M_PI;
   tp.config_space = config_space_;
   LocalizationTrial t(world_, map_, sim_params_, p, start, trial_seed, tp);
   t.SetMethodName(method);

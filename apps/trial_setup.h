@@ -32,6 +32,7 @@ struct TrialSetupOptions {
   int max_iterations = 300;
   double max_sim_time_s = 300.0;
   TrialMotion motion = TrialMotion::kWander;
+  bool look_around = false;  // a full turn in place before the filter starts (TrialParams)
 };
 
 class TrialSetup {

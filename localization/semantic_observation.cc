@@ -30,6 +30,21 @@ std::vector<size_t> DominantCluster(const std::vector<double>& values, double ga
           order.begin() + static_cast<long>(best_begin + best_len)};
 }
 
+void SetObservationPoints(SemanticObservation& o, std::vector<Vec2> points_base) {
+  o.points_base = std::move(points_base);
+  if (o.points_base.empty()) return;
+  Vec2 sum;
+  double r_sum = 0;
+  for (const Vec2& p : o.points_base) {
+    sum = sum + p;
+    r_sum += p.Norm();
+  }
+  const double n = static_cast<double>(o.points_base.size());
+  o.centroid_base = sum * (1.0 / n);
+  o.range_m = r_sum / n;                                             // Eq. 10
+  o.bearing_rad = std::atan2(o.centroid_base.y, o.centroid_base.x);  // Eq. 9
+}
+
 std::vector<SemanticObservation> ExtractSemanticObservations(const RgbdFrame& f,
                                                              const SemanticObservationParams& p) {
   std::vector<SemanticObservation> out;
@@ -94,17 +109,10 @@ std::vector<SemanticObservation> ExtractSemanticObservations(const RgbdFrame& f,
     o.cls = d.cls;
     o.confidence = d.confidence;
     o.truth_object_index = d.truth_object_index;
-    o.points_base.reserve(keep.size());
-    Vec2 sum;
-    double r_sum = 0;
-    for (size_t i : keep) {
-      o.points_base.push_back(base[i]);
-      sum = sum + base[i];
-      r_sum += base[i].Norm();
-    }
-    o.centroid_base = sum * (1.0 / static_cast<double>(keep.size()));
-    o.range_m = r_sum / static_cast<double>(keep.size());              // Eq. 10
-    o.bearing_rad = std::atan2(o.centroid_base.y, o.centroid_base.x);  // Eq. 9
+    std::vector<Vec2> points;
+    points.reserve(keep.size());
+    for (size_t i : keep) points.push_back(base[i]);
+    SetObservationPoints(o, std::move(points));
     out.push_back(std::move(o));
   }
   return out;

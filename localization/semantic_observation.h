@@ -43,6 +43,10 @@ struct SemanticObservation {
   int truth_object_index = -1;    // copied from the detection, for evaluation only
 };
 
+// Sets o's points and the quantities derived from them: the centroid, range r (Eq. 10: the
+// mean distance of the points from the base) and bearing theta (Eq. 9: of the centroid).
+void SetObservationPoints(SemanticObservation& o, std::vector<Vec2> points_base);
+
 // Observations of one frame, in the frame's detection order. Never includes dynamic classes.
 std::vector<SemanticObservation> ExtractSemanticObservations(
     const RgbdFrame& frame, const SemanticObservationParams& params = {});

@@ -2,7 +2,9 @@
 
 #include <chrono>
 
+#include "localization/observation_panorama.h"
 #include "localization/particle_clusters.h"
+#include "robot/command_sequence.h"
 #include "robot/errand_controller.h"
 #include "robot/wander_controller.h"
 #include "sim/scenario.h"
@@ -45,19 +47,20 @@ TrialResult LocalizationTrial::Run() {
   // The robot's motion depends on the seed only, never on the method: the same control for
   // every method (the paper: "the amount of robot state control is the same").
   Simulation sim(world_, sim_params_, start_, seed_);
+  std::unique_ptr<Controller> motion;
   if (params_.motion == TrialMotion::kErrands) {
     ErrandParams ep;
     ep.seed = seed_ ^ 0x3a9d;
     ep.follower.cruise_v_mps = params_.wander_cruise_v_mps;
-    sim.SetController(std::make_unique<ErrandController>(
-        params_.config_space ? *params_.config_space
-                             : ConfigurationSpace(world_, sim_params_.robot),
-        sim_params_.robot, ep));
+    motion = std::make_unique<ErrandController>(params_.config_space
+                                                    ? *params_.config_space
+                                                    : ConfigurationSpace(world_, sim_params_.robot),
+                                                sim_params_.robot, ep);
   } else {
     WanderParams wp;
     wp.seed = seed_ ^ 0x3a9d;
     wp.cruise_v_mps = params_.wander_cruise_v_mps;
-    sim.SetController(std::make_unique<WanderController>(sim_params_.robot, wp));
+    motion = std::make_unique<WanderController>(sim_params_.robot, wp);
   }
 
   Amcl filter(map_, amcl_params_, seed_ ^ 0x6a4c);
@@ -73,7 +76,34 @@ TrialResult LocalizationTrial::Run() {
       camera->Capture(sim.physics(), sim.TimeS(), camera_rng, &frame);
       return ExtractSemanticObservations(frame, observation_params_);
     };
-    localizer_->Initialize(filter, observe());
+  }
+  ObservationPanorama panorama;
+  if (params_.look_around_rad > 0) {
+    // The turn, then half a second to come to rest under the base's acceleration limits.
+    const double turn_s = params_.look_around_rad / params_.look_around_w_radps;
+    sim.SetController(std::make_unique<CommandSequence>(std::vector<TimedCommand>{
+        {turn_s, {0.0, params_.look_around_w_radps}}, {0.5, {0.0, 0.0}}}));
+    double turned_rad = 0.0, last_yaw = sim.OdometryNow().pose.yaw_rad;
+    double next_frame_rad = 0.0;
+    while (!sim.controller()->Done() && sim.TimeS() < params_.max_sim_time_s) {
+      if (!sim.Step() || !localizer_) continue;
+      const double yaw = sim.OdometryNow().pose.yaw_rad;
+      turned_rad += std::abs(NormalizeAngle(yaw - last_yaw));
+      last_yaw = yaw;
+      if (turned_rad >= next_frame_rad) {
+        panorama.Add(observe(), sim.OdometryNow().pose);
+        next_frame_rad = turned_rad + params_.look_around_frame_step_rad;
+      }
+    }
+  }
+  sim.SetController(std::move(motion));
+  if (localizer_) {
+    if (params_.look_around_rad > 0) {
+      panorama.Add(observe(), sim.OdometryNow().pose);
+      localizer_->Initialize(filter, panorama.Observations(sim.OdometryNow().pose));
+    } else {
+      localizer_->Initialize(filter, observe());
+    }
     localizer_->Attach(filter, observe);
   } else if (initializer_) {
     initializer_(filter, sim);

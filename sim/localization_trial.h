@@ -39,6 +39,15 @@ struct TrialParams {
   int updates_after_convergence = 10;  // the estimate must hold this long to count
   double wander_cruise_v_mps = 0.2;
   TrialMotion motion = TrialMotion::kWander;
+  // Look-around (0: off): before the filter starts, the robot turns in place by this angle at
+  // look_around_w_radps (the wander controller's turn-in-place rate), the same for every
+  // method. The semantic methods take a camera frame every look_around_frame_step_rad of
+  // odometry yaw (about half the 0.96 rad field of view, so consecutive frames overlap) and
+  // start from all of them (observation_panorama.h); the filter's iterations and the motion
+  // controller start after it, while the simulated time counts it.
+  double look_around_rad = 0.0;
+  double look_around_w_radps = 0.8;
+  double look_around_frame_step_rad = 0.45;
   // errands: the world's ConfigurationSpace (astar_planner.h), shared by the trials on one
   // world; made by the trial when null.
   std::shared_ptr<const OccupancyGrid> config_space;
