@@ -244,6 +244,16 @@ TEST(CliExperiment, MergedShardsEqualOneRun) {
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_NE(mixed.err.find("another experiment"), std::string::npos) << mixed.err;
   EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  // So does one whose trials began with a look-around; experiment.json records it.
+  const auto turned = RunCli(base + "--jobs 1 --shard 2/3 --look-around -o " + d.File("l2"));
+  ASSERT_EQ(turned.exit_code, 0) << turned.err;
+  EXPECT_NE(testing::ReadFile(d.File("l2/experiment.json")).find("\"look_around\": true"),
+            std::string::npos);
+  const auto mixed_turn = RunCli("experiment merge " + d.File("s1") + " " + d.File("l2") + " " +
+                                 d.File("s3") + " --no-plots -o " + d.File("bad"));
+  EXPECT_EQ(mixed_turn.exit_code, 2);
+  EXPECT_NE(mixed_turn.err.find("another experiment"), std::string::npos) << mixed_turn.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
 }
 
 TEST(CliExperiment, WritesPlotsAndAnOfflineReport) {
