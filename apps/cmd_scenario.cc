@@ -105,6 +105,7 @@ ScenarioOutcome CheckScenario(const std::string& path, int jobs) {
   options.params = e.params;
   options.map_dir = e.map == "rasterized" ? "" : e.map;
   options.max_sim_time_s = s.duration_s;
+  options.look_around = e.look_around;
   const TrialSetup setup(s.world, s.sim, grid, landmarks, options, {e.method});
   std::vector<TrialTask> tasks;
   for (int i = 0; i < e.seeds; ++i) tasks.push_back({e.method, e.particles, i});

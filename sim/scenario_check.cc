@@ -30,8 +30,9 @@ ScenarioExpectations ParseScenarioExpectations(const YamlField& expect,
                     "no_wrong_convergence", "min_success_rate"});
   ScenarioExpectations e;
   const YamlField loc = expect["localize"];
-  if (!loc.IsMap()) loc.Fail("expected {method, particles, map, params}");
-  loc.CheckKeys({"method", "particles", "map", "params"});
+  if (!loc.IsMap()) loc.Fail("expected {method, particles, map, params, look_around}");
+  loc.CheckKeys({"method", "particles", "map", "params", "look_around"});
+  e.look_around = loc.GetBool("look_around", false);
   e.method = loc.GetString("method", e.method);
   e.particles = static_cast<int>(loc.GetInt("particles", 0));
   if (e.particles < 0 || e.particles > 1000000) loc["particles"].Fail("must be in 1..1000000");

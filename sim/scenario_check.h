@@ -2,7 +2,8 @@
 // what it must achieve over a number of seeds. In the scenario YAML:
 //
 //   expect:
-//     localize: {method: amcl, particles: 4000, map: rasterized, params: amcl.yaml}
+//     localize: {method: amcl, particles: 4000, map: rasterized, params: amcl.yaml,
+//                look_around: false}   # true: a full turn in place first (TrialParams)
 //     seeds: 5                    # trials 0..4, each with its own seed and start
 //     localized_within_s: 60      # a trial passes only if it succeeds within this time
 //     final_error_max_m: 0.3      # ... and ends within this distance of the truth
@@ -29,6 +30,7 @@ struct ScenarioExpectations {
   int particles = 0;            // 0: the parameters' max_particles
   std::string map = "rasterized";  // or a MAPDIR, resolved against the scenario's folder
   std::string params;           // AMCL parameter YAML, resolved likewise; empty: defaults
+  bool look_around = false;     // each trial begins with a full turn in place
   int seeds = 1;
   std::optional<double> localized_within_s;
   std::optional<double> final_error_max_m;

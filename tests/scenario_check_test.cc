@@ -34,6 +34,7 @@ TEST(ScenarioCheck, ExpectationsOverTrials) {
       "/tmp");
   EXPECT_EQ(e.seeds, 4);
   EXPECT_EQ(e.map, "rasterized");
+  EXPECT_FALSE(e.look_around);
   const TrialRecord fast = Outcome(true, true, 12.0, 0.1);
   const TrialRecord slow = Outcome(true, true, 45.0, 0.1);
   const TrialRecord off = Outcome(true, true, 12.0, 0.4);
@@ -59,6 +60,10 @@ TEST(ScenarioCheck, BadExpectationsNameTheField) {
   };
   EXPECT_THROW(parse("seeds: 3\nfinal_error_max_m: 1\n"), InputError);  // no localize block
   EXPECT_THROW(parse("localize: {method: amcl}\n"), InputError);       // nothing expected
+  EXPECT_TRUE(parse("localize: {method: amcl, look_around: true}\nfinal_error_max_m: 1\n")
+                  .look_around);
+  EXPECT_THROW(parse("localize: {method: amcl, look_around: 2}\nfinal_error_max_m: 1\n"),
+               InputError);
   EXPECT_THROW(parse("localize: {method: amcl}\nseeds: 0\nfinal_error_max_m: 1\n"), InputError);
   try {
     parse("localize: {method: amcl}\nlocalised_within_s: 3\n");
