@@ -56,16 +56,17 @@ ScenarioExpectations ParseScenarioExpectations(const YamlField& expect,
     expect["min_success_rate"].Fail("must be in [0, 1]");
   }
   if (!e.localized_within_s && !e.final_error_max_m && !e.no_wrong_convergence) {
-    expect.Fail("no expectation given (localized_within_s, final_error_max_m or "
-                "no_wrong_convergence)");
+    expect.Fail(
+        "no expectation given (localized_within_s, final_error_max_m or "
+        "no_wrong_convergence)");
   }
   return e;
 }
 
 bool TrialMeetsExpectations(const ScenarioExpectations& e, const TrialRecord& r) {
   const ConvergenceSummary& s = r.summary;
-  if (e.localized_within_s &&
-      !(s.success && s.time_to_convergence_s && *s.time_to_convergence_s <= *e.localized_within_s)) {
+  if (e.localized_within_s && !(s.success && s.time_to_convergence_s &&
+                                *s.time_to_convergence_s <= *e.localized_within_s)) {
     return false;
   }
   if (e.final_error_max_m && !(s.final_error_m <= *e.final_error_max_m)) return false;
@@ -87,10 +88,11 @@ ExpectationVerdict EvaluateExpectations(const ScenarioExpectations& e,
   }
   const double rate = v.trials > 0 ? static_cast<double>(v.passing_trials) / v.trials : 0.0;
   std::string per_trial;
-  if (e.localized_within_s) per_trial += "localized within " + Fixed(*e.localized_within_s, 1) + " s";
+  if (e.localized_within_s)
+    per_trial += "localized within " + Fixed(*e.localized_within_s, 1) + " s";
   if (e.final_error_max_m) {
-    per_trial += std::string(per_trial.empty() ? "" : " and ") + "final error <= " +
-                 Fixed(*e.final_error_max_m, 2) + " m";
+    per_trial += std::string(per_trial.empty() ? "" : " and ") +
+                 "final error <= " + Fixed(*e.final_error_max_m, 2) + " m";
   }
   if (!per_trial.empty() && rate + 1e-12 < e.min_success_rate) {
     v.failures.push_back(std::to_string(v.passing_trials) + " of " + std::to_string(v.trials) +
@@ -98,18 +100,18 @@ ExpectationVerdict EvaluateExpectations(const ScenarioExpectations& e,
                          Fixed(100.0 * e.min_success_rate, 0) + " %");
   }
   if (e.no_wrong_convergence && v.wrong_convergences > 0) {
-    v.failures.push_back(std::to_string(v.wrong_convergences) + " of " +
-                         std::to_string(v.trials) + " trials converged on a wrong pose");
+    v.failures.push_back(std::to_string(v.wrong_convergences) + " of " + std::to_string(v.trials) +
+                         " trials converged on a wrong pose");
   }
   v.passed = v.failures.empty();
-  v.summary = e.method + " " + std::to_string(successes) + "/" + std::to_string(v.trials) +
-              " localized";
+  v.summary =
+      e.method + " " + std::to_string(successes) + "/" + std::to_string(v.trials) + " localized";
   if (!times.empty()) v.summary += " (median " + Fixed(Median(times), 1) + " s)";
   if (!errors.empty()) v.summary += ", median final error " + Fixed(Median(errors), 2) + " m";
   v.summary += ", " + std::to_string(v.wrong_convergences) + " wrong convergences";
   if (!per_trial.empty()) {
-    v.summary += "; " + std::to_string(v.passing_trials) + "/" + std::to_string(v.trials) + " " +
-                 per_trial;
+    v.summary +=
+        "; " + std::to_string(v.passing_trials) + "/" + std::to_string(v.trials) + " " + per_trial;
   }
   return v;
 }
