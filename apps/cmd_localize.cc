@@ -231,6 +231,10 @@ void LocalizeInWorld(const LocalizeOptions& o) {
 // motion model with alpha1..4 = --odom-alpha (variance factors, Probabilistic Robotics
 // table 5.6).
 void LocalizeOnLog(const LocalizeOptions& o) {
+  if (o.look_around) {
+    throw InputError("command line", 0, "--look-around",
+                     "a log already holds the robot's motion: only for simulated trials (--world)");
+  }
   const AmclParams params = ReadParams(o);
   const auto map = ReadMap(o.map_dir, params);
   const CarmenLog log = ReadCarmenLog(o.log);

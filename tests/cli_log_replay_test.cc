@@ -47,6 +47,11 @@ TEST(CliLogReplay, StartScanBeginsTheReplayThereAndBadOnesExitTwo) {
   }
   const auto b = RunCli(base + "--start-scan 910 --report " + d.File("bad.json"));
   EXPECT_NE(b.err.find("--start-scan"), std::string::npos) << b.err;
+  // A log holds its own motion: a look-around cannot be added to it.
+  const auto turn = RunCli(base + "--look-around --report " + d.File("bad.json"));
+  EXPECT_EQ(turn.exit_code, 2) << turn.err;
+  EXPECT_NE(turn.err.find("--look-around"), std::string::npos) << turn.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad.json")));
 }
 
 }  // namespace
