@@ -199,6 +199,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   nlohmann::ordered_json j = TrialReportJson(r);
   j["trial"] = o.trial;
   j["trial_seed"] = trial_seed;
+  j["look_around"] = o.look_around;
   if (const SemanticParams* sp2 = setup.MethodSemanticParams(o.method)) {
     j["semantic"] = {{"landmark_particles", st.landmark_particles},
                      {"fallback_uniform", st.fallback_uniform},

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "localization/amcl_map.h"
@@ -145,6 +146,28 @@ TEST(LookAroundTrial, AStartFacingAWallGetsItsLandmarkParticlesFromTheTurn) {
   EXPECT_LT((turned.pose_at_start.Position() - start.Position()).Norm(), 0.05);
   EXPECT_NEAR(turned.start_time_s, 2.0 * M_PI / 0.8 + 0.5, 0.3);
   EXPECT_LT(one_frame.start_time_s, 0.2);
+}
+
+TEST(LookAroundCli, TheReportSaysTheTrialBeganWithATurn) {
+  testing::TempDir d("look");
+  ASSERT_EQ(
+      testing::RunCli("world generate --template paper --seed 1 -o " + d.File("w.yaml")).exit_code,
+      0);
+  ASSERT_EQ(
+      testing::RunCli("world rasterize " + d.File("w.yaml") + " -o " + d.File("map")).exit_code, 0);
+  const std::string base = "localize --world " + d.File("w.yaml") + " --map " + d.File("map") +
+                           " --method amcl --particles 500 --trial 3 --max-iterations 2 ";
+  const auto turned = testing::RunCli(base + "--look-around --report " + d.File("t.json"));
+  ASSERT_EQ(turned.exit_code, 0) << turned.err;
+  const auto plain = testing::RunCli(base + "--report " + d.File("p.json"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json t = nlohmann::json::parse(testing::ReadFile(d.File("t.json")));
+  const nlohmann::json p = nlohmann::json::parse(testing::ReadFile(d.File("p.json")));
+  EXPECT_TRUE(t["look_around"].get<bool>());
+  EXPECT_FALSE(p["look_around"].get<bool>());
+  EXPECT_EQ(t["start"], p["start"]);  // the same trial, from the same pose
+  // The turn's 8.35 s come before the first of the two updates.
+  EXPECT_GT(t["sim_time_s"].get<double>(), p["sim_time_s"].get<double>() + 7.5);
 }
 
 }  // namespace
