@@ -27,10 +27,10 @@ namespace semloc {
 
 struct ScenarioExpectations {
   std::string method = "amcl";
-  int particles = 0;            // 0: the parameters' max_particles
+  int particles = 0;               // 0: the parameters' max_particles
   std::string map = "rasterized";  // or a MAPDIR, resolved against the scenario's folder
-  std::string params;           // AMCL parameter YAML, resolved likewise; empty: defaults
-  bool look_around = false;     // each trial begins with a full turn in place
+  std::string params;              // AMCL parameter YAML, resolved likewise; empty: defaults
+  bool look_around = false;        // each trial begins with a full turn in place
   int seeds = 1;
   std::optional<double> localized_within_s;
   std::optional<double> final_error_max_m;

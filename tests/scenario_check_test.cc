@@ -59,9 +59,9 @@ TEST(ScenarioCheck, BadExpectationsNameTheField) {
     return ParseScenarioExpectations(YamlField::LoadString(text, "s.yaml"), "/tmp");
   };
   EXPECT_THROW(parse("seeds: 3\nfinal_error_max_m: 1\n"), InputError);  // no localize block
-  EXPECT_THROW(parse("localize: {method: amcl}\n"), InputError);       // nothing expected
-  EXPECT_TRUE(parse("localize: {method: amcl, look_around: true}\nfinal_error_max_m: 1\n")
-                  .look_around);
+  EXPECT_THROW(parse("localize: {method: amcl}\n"), InputError);        // nothing expected
+  EXPECT_TRUE(
+      parse("localize: {method: amcl, look_around: true}\nfinal_error_max_m: 1\n").look_around);
   EXPECT_THROW(parse("localize: {method: amcl, look_around: 2}\nfinal_error_max_m: 1\n"),
                InputError);
   EXPECT_THROW(parse("localize: {method: amcl}\nseeds: 0\nfinal_error_max_m: 1\n"), InputError);
@@ -76,7 +76,8 @@ TEST(ScenarioCheck, BadExpectationsNameTheField) {
 std::string Scenario(const std::string& expect) {
   return "schema_version: 1\nname: tiny\ngenerate: {template: paper, seed: 1}\n"
          "start: [3.0, 3.0, 0.5]\ncontroller: {type: wander}\nduration_s: 30\nseed: 2\n"
-         "expect:\n" + expect;
+         "expect:\n" +
+         expect;
 }
 
 TEST(CliScenarioCheck, PassFailJUnitAndExitStatus) {
@@ -98,7 +99,8 @@ TEST(CliScenarioCheck, PassFailJUnitAndExitStatus) {
   EXPECT_NE(bad.out.find("FAIL tiny:"), std::string::npos) << bad.out;
   const std::string xml = testing::ReadFile(d.File("junit.xml"));
   EXPECT_NE(xml.find("tests=\"2\" failures=\"1\""), std::string::npos) << xml;
-  EXPECT_NE(xml.find("<failure message=\"0 of 2 trials localized within"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("<failure message=\"0 of 2 trials localized within"), std::string::npos)
+      << xml;
   // Bad input is exit 2 and names the file and field.
   testing::WriteFile(d.File("typo.yaml"),
                      Scenario("  localize: {method: amcl}\n  final_eror_max_m: 1\n"));
@@ -112,8 +114,8 @@ TEST(CliScenarioCheck, PassFailJUnitAndExitStatus) {
 
 TEST(CliScenarioCheck, ShippedExamplesPass) {
   const std::string dir = std::string(SEMLOC_SOURCE_DIR) + "/scenarios/";
-  const auto r = RunCli("scenario check " + dir + "paper_amcl_check.yaml " + dir +
-                        "office_amcl_check.yaml");
+  const auto r =
+      RunCli("scenario check " + dir + "paper_amcl_check.yaml " + dir + "office_amcl_check.yaml");
   EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
 }
 
