@@ -1,6 +1,7 @@
 #include "localization/observation_panorama.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace semloc {
 
@@ -19,8 +20,16 @@ SemanticObservation Moved(const SemanticObservation& o, const Pose2& t) {
 void ObservationPanorama::Add(const std::vector<SemanticObservation>& frame, const Pose2& odom) {
   ++frames_;
   for (const SemanticObservation& o : frame) {
-    if (o.points_base.empty()) continue;
-    SemanticObservation in_odom = Moved(o, odom);
+    SemanticObservation in_odom;
+    if (o.points_base.empty()) {
+      // Range and bearing only (a detector without points): one point where they put it.
+      SemanticObservation point = o;
+      point.points_base = {
+          {o.range_m * std::cos(o.bearing_rad), o.range_m * std::sin(o.bearing_rad)}};
+      in_odom = Moved(point, odom);
+    } else {
+      in_odom = Moved(o, odom);
+    }
     auto same = std::find_if(objects_.begin(), objects_.end(), [&](const SemanticObservation& k) {
       return k.cls == in_odom.cls &&
              (k.centroid_base - in_odom.centroid_base).Norm() <= params_.merge_distance_m;

@@ -31,7 +31,8 @@ class ObservationPanorama {
  public:
   explicit ObservationPanorama(const ObservationPanoramaParams& params = {}) : params_(params) {}
 
-  // One frame's observations (base frame) taken at odometry pose `odom`.
+  // One frame's observations (base frame) taken at odometry pose `odom`. An observation without
+  // points (range and bearing only) stands for one point at its range and bearing.
   void Add(const std::vector<SemanticObservation>& frame, const Pose2& odom);
   // The objects seen so far, each as an observation in the base frame at odometry pose `odom`
   // (Eq. 9-10 recomputed there), in the order they were first seen.

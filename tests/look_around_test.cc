@@ -69,6 +69,19 @@ TEST(ObservationPanorama, ObjectsOfAnotherClassOrAChairApartStaySeparate) {
   EXPECT_NEAR(z[2].centroid_base.y, 0.8, 1e-6);
 }
 
+TEST(ObservationPanorama, AnObservationWithoutPointsKeepsItsRangeAndBearing) {
+  SemanticObservation z;
+  z.cls = ObjectClass::kTable;
+  z.range_m = 2.5;
+  z.bearing_rad = 0.4;
+  ObservationPanorama pano;
+  pano.Add({z}, Pose2{2.0, 1.0, 0.3});
+  const std::vector<SemanticObservation> seen = pano.Observations(Pose2{2.0, 1.0, 0.7});
+  ASSERT_EQ(seen.size(), 1u);
+  EXPECT_NEAR(seen[0].range_m, 2.5, 1e-9);
+  EXPECT_NEAR(seen[0].bearing_rad, 0.0, 1e-9);  // the robot turned 0.4 rad towards it
+}
+
 TEST(ObservationPanorama, TheFullestViewOfAnObjectStandsForIt) {
   ObservationPanorama pano;
   // First cut by the image border (few points, centroid off), then seen whole.
