@@ -17,8 +17,8 @@ Amcl::Amcl(std::shared_ptr<const AmclMap> map, const AmclParams& params, uint64_
       params_(params),
       seed_(seed),
       rng_(seed, 0),
-      motion_(OdometryMotionModelParams{params.odom_alpha1, params.odom_alpha2,
-                                        params.odom_alpha3, params.odom_alpha4}),
+      motion_(OdometryMotionModelParams{params.odom_alpha1, params.odom_alpha2, params.odom_alpha3,
+                                        params.odom_alpha4}),
       w_slow_(params.recovery_alpha_slow),
       w_fast_(params.recovery_alpha_fast) {
   CheckAmclParams(params_, "AmclParams");
@@ -33,9 +33,9 @@ Amcl::Amcl(std::shared_ptr<const AmclMap> map, const AmclParams& params, uint64_
     case LaserModelType::kLikelihoodField:
     case LaserModelType::kLikelihoodFieldProb:
       likelihood_field_ = std::make_unique<LikelihoodFieldModel>(
-          map_, LikelihoodFieldParams{
-                    params_.laser_z_hit, params_.laser_z_rand, params_.laser_sigma_hit,
-                    params_.laser_model_type == LaserModelType::kLikelihoodFieldProb});
+          map_,
+          LikelihoodFieldParams{params_.laser_z_hit, params_.laser_z_rand, params_.laser_sigma_hit,
+                                params_.laser_model_type == LaserModelType::kLikelihoodFieldProb});
       break;
     case LaserModelType::kBeam:
       beam_model_ = std::make_unique<BeamModel>(
@@ -94,6 +94,23 @@ void Amcl::SetParticles(std::span<const Pose2> poses) {
   BeliefReplaced();
 }
 
+void Amcl::WeighInitialBelief(std::span<const float> log_likelihood) {
+  const size_t n = particles_.size();
+  assert(log_likelihood.size() == n);
+  float max_ll = -INFINITY;
+  for (const float l : log_likelihood) max_ll = std::max(max_ll, l);
+  if (!std::isfinite(max_ll)) return;
+  double total = 0.0;
+  float* const w = particles_.weight.data();
+  for (size_t i = 0; i < n; ++i) {
+    w[i] = std::exp(log_likelihood[i] - max_ll);
+    total += w[i];
+  }
+  const float inv_total = static_cast<float>(1.0 / total);  // total >= 1: the maximum's term
+  for (size_t i = 0; i < n; ++i) w[i] *= inv_total;
+  ComputeEstimate();
+}
+
 void Amcl::BeliefReplaced() {
   particles_.SetUniformWeights();
   injected_.assign(particles_.size(), 0);
@@ -112,8 +129,8 @@ bool Amcl::Update(const OdometryReading& odom, const LaserScan& scan) {
     const double dx = odom.pose.x - odom_ref_.x;
     const double dy = odom.pose.y - odom_ref_.y;
     const double dyaw = NormalizeAngle(odom.pose.yaw_rad - odom_ref_.yaw_rad);
-    const bool moved = std::hypot(dx, dy) > params_.update_min_d ||
-                       std::abs(dyaw) > params_.update_min_a;
+    const bool moved =
+        std::hypot(dx, dy) > params_.update_min_d || std::abs(dyaw) > params_.update_min_a;
     if (!moved && !force_update_) return false;
     Propagate(odom_ref_, odom.pose);
   }

@@ -101,6 +101,12 @@ class Amcl {
   // Replaces the belief by these poses with equal weights (any count >= 1; KLD-sampling
   // brings it within [min_particles, max_particles] at the next resampling).
   void SetParticles(std::span<const Pose2> poses);
+  // Weighs the belief just set (SetParticles) by a measurement taken before the first update,
+  // w_i proportional to exp(l_i), one log-likelihood per particle, and recomputes the estimate.
+  // Unlike ApplyLogLikelihoods it leaves w_slow / w_fast alone: Augmented MCL's averages
+  // start with the first filter update's likelihoods, whatever the initial belief was. A
+  // non-finite maximum (nothing possible) keeps the weights equal.
+  void WeighInitialBelief(std::span<const float> log_likelihood);
   // Replaces the sampler of random poses used by InitializeGlobal and by Augmented MCL's
   // injection; an empty function restores the uniform free-space sampler.
   void SetInjectionSampler(PoseSampler sampler);

@@ -60,6 +60,12 @@ void SemanticLocalizer::Initialize(Amcl& filter, const std::vector<SemanticObser
   stats_.fallback_uniform = init.fallback_uniform;
   landmark_part_missing_ = init.fallback_uniform && params_.late_landmark_part;
   filter.SetParticles(init.poses);
+  if (params_.initial_weights && params_.measurement_model && !proposal_.observations().empty()) {
+    const ParticleSet& particles = filter.particles();
+    semantic_ll_.assign(particles.size(), 0.0f);
+    proposal_.model().AddLogLikelihoods(proposal_.observations(), particles, semantic_ll_);
+    filter.WeighInitialBelief(semantic_ll_);
+  }
 }
 
 void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {

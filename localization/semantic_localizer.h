@@ -1,10 +1,13 @@
 // Semantic-landmark global localization wired into AMCL: `semantic` (the paper's Algorithm 2
-// for the initial belief, then plain AMCL) and `semantic+` (switches a-f of issue 6, and g). It
+// for the initial belief, then plain AMCL) and `semantic+` (switches a-f of issue 6, g and h). It
 // consumes semantic observations (one frame's SemanticObservations), never a simulator:
 // whoever owns the camera hands it a source that returns the current frame's observations.
 //
 //   Initialize     Algorithm 2 on the first frame (semantic_initialization.h), with the
-//                  proposal's switches a-c.
+//                  proposal's switches a-c; (h) the same frame then weighs the initial
+//                  belief through d's measurement model (Amcl::WeighInitialBelief), so the
+//                  uniform part and the rings about look-alike landmarks that the frame does
+//                  not fit start light instead of equal.
 //   every update   (only when d, e or f is on) the source is asked for the current frame
 //                  inside the filter's reweighting, so a frame is taken exactly when the
 //                  filter updates:

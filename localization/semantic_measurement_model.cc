@@ -35,19 +35,34 @@ Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x
   const Vec2 c{cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy};
   const double hl = 0.5 * l.length_m, hw = 0.5 * l.width_m;
   const double radius = std::hypot(hl, hw), d = c.Norm();
-  const double f = params_.fov_half_rad;
+  const double f = params_.fov_half_rad, depth = params_.max_range_m;
   if (d <= radius || radius <= 0.0) return c;
   const double b = std::abs(std::atan2(c.y, c.x)), spread = std::asin(radius / d);
-  if (b + spread <= f || b - spread >= f) return c;  // wholly inside or wholly outside
-  // The footprint straddles an edge of the field of view: the centroid of its part inside.
+  if (b - spread >= f || c.x - radius >= depth) return c;  // wholly out of view
+  // Cut by an edge of the field of view, or by the maximum depth (a depth camera measures
+  // depth along its axis: x here), beyond which it returns no points.
+  const bool cut_by_edge = b + spread > f;
+  const bool cut_by_depth = c.x + radius > depth;
+  if (!cut_by_edge && !cut_by_depth) return c;
+  // The centroid of the part of the footprint inside.
   const double yaw = l.yaw_rad - x.yaw_rad;
   const Vec2 u{std::cos(yaw), std::sin(yaw)}, v{-u.y, u.x};
   Vec2 poly[4] = {c + u * hl + v * hw, c - u * hl + v * hw, c - u * hl - v * hw,
                   c + u * hl - v * hw};
   Vec2 tmp[8], clipped[8];
-  const double cf = std::cos(f), sf = std::sin(f);
-  int n = ClipHalfPlane(poly, 4, -sf, cf, tmp);  // bearing <= +f
-  n = ClipHalfPlane(tmp, n, -sf, -cf, clipped);  // bearing >= -f
+  int n = 4;
+  std::copy(poly, poly + 4, clipped);
+  if (cut_by_edge) {
+    const double cf = std::cos(f), sf = std::sin(f);
+    n = ClipHalfPlane(clipped, n, -sf, cf, tmp);   // bearing <= +f
+    n = ClipHalfPlane(tmp, n, -sf, -cf, clipped);  // bearing >= -f
+  }
+  if (cut_by_depth && n >= 3) {
+    // x <= depth: shift the line to the origin, clip, shift back.
+    for (int i = 0; i < n; ++i) clipped[i].x -= depth;
+    n = ClipHalfPlane(clipped, n, 1.0, 0.0, tmp);
+    for (int i = 0; i < n; ++i) clipped[i] = {tmp[i].x + depth, tmp[i].y};
+  }
   // A sliver (under 0.5 mm^2) is as good as out of view.
   const std::span<const Vec2> inside(clipped, static_cast<size_t>(n));
   if (n < 3 || std::abs(SignedArea(inside)) < 5e-7) return c;
@@ -91,13 +106,15 @@ double SemanticMeasurementModel::DetectionLogRatio(const SemanticObservation& z,
   const auto& container = landmarks_->Container(z.cls);
   const double sr = params_.range_sigma_m, sb = params_.bearing_sigma_rad;
   double best = 0.0;  // max over L of the unnormalized Gaussian exp(-q/2)
-  const double cos_yaw = std::cos(x.yaw_rad), sin_yaw = std::sin(x.yaw_rad);
+  // The camera's axis when it saw z: the landmark is cut to the field of view about it.
+  const Pose2 view{x.x, x.y, x.yaw_rad + z.view_yaw_rad};
+  const double cos_view = std::cos(view.yaw_rad), sin_view = std::sin(view.yaw_rad);
   for (const Landmark& l : container) {
     double q = 0.0;
     if (use_bearing) {
-      const Vec2 b = VisibleCentroid(l, x, cos_yaw, sin_yaw);
+      const Vec2 b = VisibleCentroid(l, view, cos_view, sin_view);
       const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
-      const double db = NormalizeAngle(z.bearing_rad - std::atan2(b.y, b.x)) / sb;
+      const double db = NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(b.y, b.x)) / sb;
       q = dr * dr + db * db;
     } else {
       const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
@@ -150,13 +167,18 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
   // Detections: maximum-likelihood correspondence among the near landmarks of the class.
   for (const SemanticObservation& z : frame) {
     double best_q = INFINITY;
+    // The camera's axis when it saw z (the current frame's: the base's heading).
+    const bool turned = z.view_yaw_rad != 0.0;
+    const Pose2 view{x.x, x.y, x.yaw_rad + z.view_yaw_rad};
+    const double cos_view = turned ? std::cos(view.yaw_rad) : cos_yaw;
+    const double sin_view = turned ? std::sin(view.yaw_rad) : sin_yaw;
     for (const int i : near) {
       const Landmark& l = all_[static_cast<size_t>(i)];
       if (l.cls != z.cls) continue;
-      // The landmark as the camera sees it, in the base frame.
-      const Vec2 b = VisibleCentroid(l, x, cos_yaw, sin_yaw);
+      // The landmark as the camera sees it, in the camera axis' frame.
+      const Vec2 b = VisibleCentroid(l, view, cos_view, sin_view);
       const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
-      const double db = NormalizeAngle(z.bearing_rad - std::atan2(b.y, b.x)) / sb;
+      const double db = NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(b.y, b.x)) / sb;
       best_q = std::min(best_q, dr * dr + db * db);
     }
     if (std::isfinite(best_q)) {

@@ -66,7 +66,11 @@ class SemanticMeasurementModel {
   // Where the camera at pose x sees landmark l, in x's base frame: its footprint centroid, or,
   // when the footprint straddles an edge of the field of view, the centroid of the part
   // inside (the visible points' bearing then follows the visible part, not the whole object:
-  // a bed seen close up at the image's edge). cos_yaw, sin_yaw: of x.yaw_rad.
+  // a bed seen close up at the image's edge), or by the camera's maximum depth
+  // (max_range_m, along its axis: a sofa whose far end lies beyond it is seen by its near
+  // end). Occlusion by other objects is not modelled. cos_yaw, sin_yaw: of x.yaw_rad. For an
+  // observation seen at another heading (SemanticObservation::view_yaw_rad), x's yaw is the
+  // camera's axis then: the detection and frame likelihoods pass x turned by view_yaw_rad.
   Vec2 VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw, double sin_yaw) const;
 
   const SemanticMeasurementParams& params() const { return params_; }

@@ -40,7 +40,11 @@ struct SemanticObservation {
   double bearing_rad = 0.0;  // Eq. 9: bearing of the cluster centroid in the base frame
   Vec2 centroid_base;        // cluster centroid in the base frame
   std::vector<Vec2> points_base;  // the cluster's points on the floor plane, base frame
-  int truth_object_index = -1;    // copied from the detection, for evaluation only
+  // The direction the camera looked in when it saw the object, in the base frame: 0 for the
+  // current frame; a look-around's observations (observation_panorama.h) were seen at other
+  // headings. The measurement model cuts a footprint to the field of view about it.
+  double view_yaw_rad = 0.0;
+  int truth_object_index = -1;  // copied from the detection, for evaluation only
 };
 
 // Sets o's points and the quantities derived from them: the centroid, range r (Eq. 10: the

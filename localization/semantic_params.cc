@@ -22,6 +22,7 @@ SemanticParams SemanticPlusParams() {
   p.measurement_model = true;
   p.semantic_recovery = true;
   p.late_landmark_part = true;
+  p.initial_weights = true;
   p.ambiguity_guard = true;
   p.grid_twins = true;
   return p;
@@ -104,6 +105,7 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Flag<P>("measurement_model", &P::measurement_model),
       Flag<P>("semantic_recovery", &P::semantic_recovery),
       Flag<P>("late_landmark_part", &P::late_landmark_part),
+      Flag<P>("initial_weights", &P::initial_weights),
       Flag<P>("ambiguity_guard", &P::ambiguity_guard),
       Flag<P>("grid_twins", &P::grid_twins),
       Real<P>("twin_told_apart_log_ratio", &P::twin_told_apart_log_ratio, 0.0, 1000.0, true),

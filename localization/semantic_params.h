@@ -1,7 +1,7 @@
 // Parameters of semantic-landmark global localization: the paper's Algorithm 2 (`semantic`)
-// and the switches a-f of `semantic+` (issue 6) plus g (late landmark part). Read and checked
-// once, at the edge (ParseSemanticParams / CheckSemanticParams); the samplers and models
-// trust them.
+// and the switches a-f of `semantic+` (issue 6) plus g (late landmark part) and h (initial
+// weights). Read and checked once, at the edge (ParseSemanticParams / CheckSemanticParams);
+// the samplers and models trust them.
 //
 // YAML: an optional `semantic:` block in the same file as the AMCL parameters (`semloc
 // localize --params P.yaml`); the AMCL reader skips that key. Keys are the field names
@@ -107,6 +107,13 @@ struct SemanticParams {
   // uniform, as for most starts facing a wall), the first later frame with a pair replaces
   // epsilon of the particles by draws of its proposal, as Algorithm 2 would have at the start.
   bool late_landmark_part = false;
+  // (h) initial weights: the frame Algorithm 2 started from (after a look-around, the whole
+  // panorama) also weighs the initial belief through the measurement model of d, before the
+  // first filter update, as a Bayes filter would weigh any measurement. Without it that frame
+  // only places particles, and the uniform part and the rings about look-alike landmarks
+  // keep equal weights until later frames and the laser thin them out. Only with
+  // measurement_model.
+  bool initial_weights = false;
   // (f) honesty under ambiguity: the twins of the estimate (its images under the landmark
   // map's symmetries, landmark_symmetry.h) are kept as hypotheses beside the filter, and
   // Max_weight stays below 0.99 until the updates tell them apart (semantic_localizer.h).
@@ -141,7 +148,7 @@ struct SemanticParams {
 
 // Algorithm 2 as the paper runs it (all switches off).
 SemanticParams PaperSemanticParams();
-// semantic+: every switch a-g on, uniform ring angles.
+// semantic+: every switch a-h on, uniform ring angles.
 SemanticParams SemanticPlusParams();
 
 // Reads a `semantic:` block over `defaults`; unknown keys, wrong types and out-of-range

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "localization/amcl_filter.h"
@@ -143,12 +144,12 @@ TEST(AmclUpdate, RunsOnlyAfterEnoughMotion) {
   EXPECT_TRUE(amcl.Update(odom, scan));  // the first reading weighs the particles
   odom.pose = {0.2, 0.1, 0.0};           // 0.22 m < update_min_d
   EXPECT_FALSE(amcl.Update(odom, scan));
-  odom.pose = {0.2, 0.1, 0.15};          // 0.15 rad < update_min_a
+  odom.pose = {0.2, 0.1, 0.15};  // 0.15 rad < update_min_a
   EXPECT_FALSE(amcl.Update(odom, scan));
   EXPECT_EQ(amcl.iterations(), 1);
-  odom.pose = {0.25, 0.1, 0.15};         // 0.27 m since the last update
+  odom.pose = {0.25, 0.1, 0.15};  // 0.27 m since the last update
   EXPECT_TRUE(amcl.Update(odom, scan));
-  odom.pose = {0.25, 0.1, 0.4};          // 0.25 rad
+  odom.pose = {0.25, 0.1, 0.4};  // 0.25 rad
   EXPECT_TRUE(amcl.Update(odom, scan));
   amcl.ForceUpdate();
   EXPECT_TRUE(amcl.Update(odom, scan));
@@ -188,6 +189,32 @@ TEST(AmclHooks, ReplacedParticlesAndInjectionSampler) {
   EXPECT_GT(max_x - min_x, 8.0);
 }
 
+TEST(AmclHooks, AnInitialBeliefWeighedByAMeasurementBeforeTheFirstUpdate) {
+  const TestWorld& w = Office();
+  AmclParams p;
+  p.max_particles = 1000;
+  Amcl amcl(w.map, p, 1);
+  // Two places 3 m apart; a measurement taken before the first update favours the second by
+  // e^2 per particle.
+  const std::vector<Pose2> poses = {{1, 1, 0}, {1.05, 1, 0}, {4, 1, 0}, {4.05, 1, 0}};
+  amcl.SetParticles(poses);
+  EXPECT_NEAR(amcl.max_weight(), 0.5, 1e-9);
+  const std::vector<float> ll = {-7.0f, -7.0f, -5.0f, -5.0f};
+  amcl.WeighInitialBelief(ll);
+  const double e2 = std::exp(2.0);
+  EXPECT_NEAR(amcl.max_weight(), e2 / (1.0 + e2), 1e-6);
+  EXPECT_NEAR(amcl.estimate().x, 4.025, 1e-6);
+  EXPECT_NEAR(amcl.particles().weight[0], 0.5 / (1.0 + e2), 1e-6);
+  // Augmented MCL's averages start with the first update's likelihoods, not with this one.
+  EXPECT_TRUE(amcl.w_slow().empty());
+  EXPECT_TRUE(amcl.w_fast().empty());
+  EXPECT_EQ(amcl.injection_probability(), 0.0);
+  // Nothing possible (every log-likelihood -inf): the weights stay as they were.
+  const std::vector<float> impossible(4, -INFINITY);
+  amcl.WeighInitialBelief(impossible);
+  EXPECT_NEAR(amcl.max_weight(), e2 / (1.0 + e2), 1e-6);
+}
+
 // A short global-localization run; the final particle set.
 ParticleSet ShortRun(uint64_t seed, int threads, LaserModelType model) {
   const TestWorld& w = Office();
@@ -215,9 +242,8 @@ TEST(AmclDeterminism, SameSeedSameParticlesDifferentSeedDifferent) {
 }
 
 TEST(AmclDeterminism, OneTwoAndThreeThreadsGiveIdenticalResults) {
-  for (const LaserModelType model :
-       {LaserModelType::kLikelihoodField, LaserModelType::kLikelihoodFieldProb,
-        LaserModelType::kBeam}) {
+  for (const LaserModelType model : {LaserModelType::kLikelihoodField,
+                                     LaserModelType::kLikelihoodFieldProb, LaserModelType::kBeam}) {
     const ParticleSet one = ShortRun(9, 1, model);
     EXPECT_EQ(one, ShortRun(9, 2, model)) << LaserModelTypeName(model);
     EXPECT_EQ(one, ShortRun(9, 3, model)) << LaserModelTypeName(model);

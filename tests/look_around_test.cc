@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <vector>
@@ -80,6 +81,66 @@ TEST(ObservationPanorama, AnObservationWithoutPointsKeepsItsRangeAndBearing) {
   ASSERT_EQ(seen.size(), 1u);
   EXPECT_NEAR(seen[0].range_m, 2.5, 1e-9);
   EXPECT_NEAR(seen[0].bearing_rad, 0.0, 1e-9);  // the robot turned 0.4 rad towards it
+  // The camera looked 0.4 rad to the right of the final heading when it saw the table.
+  EXPECT_NEAR(seen[0].view_yaw_rad, -0.4, 1e-9);
+}
+
+// The near side of a sofa along x = 3, seen from y0 to y1 (two rows of points 5 cm apart).
+SemanticObservation SofaPart(double y0, double y1) {
+  SemanticObservation o;
+  o.cls = ObjectClass::kSofa;
+  o.confidence = 0.9f;
+  std::vector<Vec2> points;
+  for (double y = y0; y <= y1 + 1e-9; y += 0.05) {
+    points.push_back({3.0, y});
+    points.push_back({3.05, y});
+  }
+  SetObservationPoints(o, std::move(points));
+  return o;
+}
+
+TEST(ObservationPanorama, TwoViewsOfALongObjectThatOverlapAreOneObject) {
+  // A 2 m sofa: one frame sees its right part, a later one its left part. Their centroids lie
+  // 0.7 m apart, farther than merge_distance_m, but the parts share the stretch between
+  // y = -0.3 and 0.3.
+  ObservationPanorama pano;
+  pano.Add({SofaPart(-1.0, 0.3)}, Pose2{});
+  pano.Add({SofaPart(-0.3, 1.0)}, Pose2{});
+  const std::vector<SemanticObservation> z = pano.Observations(Pose2{});
+  ASSERT_EQ(z.size(), 1u);
+  EXPECT_EQ(z[0].cls, ObjectClass::kSofa);
+  // Two sofas side by side, 0.1 m apart, share no cell: two objects.
+  ObservationPanorama two;
+  two.Add({SofaPart(-2.0, -0.1)}, Pose2{});
+  two.Add({SofaPart(0.05, 2.0)}, Pose2{});
+  EXPECT_EQ(two.Observations(Pose2{}).size(), 2u);
+}
+
+TEST(ObservationPanorama, AConfusedLabelJoinsItsObjectAndTheMajorityLabelWins) {
+  // A chair seen in three frames; the second frame's network called it a sofa (and saw more
+  // of it). One object, the chair, at the fullest view.
+  ObservationPanorama pano;
+  pano.Add({SeenAt(ObjectClass::kChair, {2.0, 0.0})}, Pose2{});
+  SemanticObservation confused = SeenAt(ObjectClass::kSofa, {2.05, 0.0}, 6);
+  confused.confidence = 0.6f;
+  pano.Add({confused}, Pose2{});
+  pano.Add({SeenAt(ObjectClass::kChair, {2.0, 0.02})}, Pose2{});
+  const std::vector<SemanticObservation> z = pano.Observations(Pose2{});
+  ASSERT_EQ(z.size(), 1u);
+  EXPECT_EQ(z[0].cls, ObjectClass::kChair);
+  EXPECT_EQ(z[0].points_base.size(), 36u);
+  // A chair pushed against a table, seen in two frames: their points touch on the floor, but
+  // a surface shared across classes is no evidence of one object (a chair stands under a
+  // table's edge); centroids 0.45 m apart are two objects.
+  ObservationPanorama table;
+  table.Add({SeenAt(ObjectClass::kTable, {2.0, 0.0}, 14)}, Pose2{});
+  table.Add({SeenAt(ObjectClass::kChair, {2.0, 0.45}, 8)}, Pose2{});
+  ASSERT_EQ(table.Observations(Pose2{}).size(), 2u);
+  // The same two point sets under one label are one object seen twice.
+  ObservationPanorama same;
+  same.Add({SeenAt(ObjectClass::kTable, {2.0, 0.0}, 14)}, Pose2{});
+  same.Add({SeenAt(ObjectClass::kTable, {2.0, 0.45}, 8)}, Pose2{});
+  ASSERT_EQ(same.Observations(Pose2{}).size(), 1u);
 }
 
 TEST(ObservationPanorama, TheFullestViewOfAnObjectStandsForIt) {
@@ -114,7 +175,8 @@ TEST(LookAroundTrial, AStartFacingAWallGetsItsLandmarkParticlesFromTheTurn) {
 
   struct Outcome {
     SemanticLocalizerStats stats;
-    int near_truth = 0;  // initial particles within 0.5 m of the true position
+    int near_truth = 0;              // initial particles within 0.5 m of the true position
+    double weight_near_truth = 0.0;  // their share of the weight
     Pose2 pose_at_start;
     double start_time_s = 0.0;
   };
@@ -132,7 +194,10 @@ TEST(LookAroundTrial, AStartFacingAWallGetsItsLandmarkParticlesFromTheTurn) {
       o.start_time_s = f.sim_time_s;
       const ParticleSet& ps = f.filter->particles();
       for (size_t i = 0; i < ps.size(); ++i) {
-        if ((ps.Pose(i).Position() - start.Position()).Norm() < 0.5) ++o.near_truth;
+        if ((ps.Pose(i).Position() - start.Position()).Norm() < 0.5) {
+          ++o.near_truth;
+          o.weight_near_truth += ps.weight[i];
+        }
       }
     });
     t.Run();
@@ -155,6 +220,20 @@ TEST(LookAroundTrial, AStartFacingAWallGetsItsLandmarkParticlesFromTheTurn) {
   const Outcome plus = run(2.0 * M_PI, SemanticPlusParams());
   EXPECT_FALSE(plus.stats.fallback_uniform);
   EXPECT_GT(plus.near_truth, 10 * one_frame.near_truth);
+  // Initial weights (h): the panorama also weighs the initial belief through the measurement
+  // model, so the particles near the truth hold most of the weight before the first update.
+  // Without h every particle weighs the same.
+  SemanticParams no_h = SemanticPlusParams();
+  no_h.initial_weights = false;
+  const Outcome plus_no_h = run(2.0 * M_PI, no_h);
+  EXPECT_NEAR(plus_no_h.weight_near_truth, plus_no_h.near_truth / 6000.0, 1e-3);
+  EXPECT_GT(plus.weight_near_truth, 0.5);
+  EXPECT_GT(plus.weight_near_truth, 3.0 * plus.near_truth / 6000.0);
+  std::printf(
+      "near truth: uniform %d, Algorithm 2 %d, semantic+ %d (weight %.3f; without h "
+      "%.3f)\n",
+      one_frame.near_truth, turned.near_truth, plus.near_truth, plus.weight_near_truth,
+      plus_no_h.weight_near_truth);
   // A turn in place: the robot is where it started, about 8 s later (2 pi at 0.8 rad/s).
   EXPECT_LT((turned.pose_at_start.Position() - start.Position()).Norm(), 0.05);
   EXPECT_NEAR(turned.start_time_s, 2.0 * M_PI / 0.8 + 0.5, 0.3);

@@ -82,11 +82,11 @@ TEST(SemanticParams, PaperDefaultsAndSemanticPlusSwitches) {
   EXPECT_TRUE(paper.paper_ring);
   EXPECT_FALSE(paper.heading_from_bearing || paper.ring_agreement || paper.reject_blocked ||
                paper.measurement_model || paper.semantic_recovery || paper.ambiguity_guard ||
-               paper.late_landmark_part);
+               paper.late_landmark_part || paper.initial_weights);
   const SemanticParams plus = SemanticPlusParams();
   EXPECT_TRUE(plus.heading_from_bearing && plus.ring_agreement && plus.reject_blocked &&
               plus.measurement_model && plus.semantic_recovery && plus.ambiguity_guard &&
-              plus.late_landmark_part);
+              plus.late_landmark_part && plus.initial_weights);
   EXPECT_NO_THROW(CheckSemanticParams(paper, "code"));
   EXPECT_NO_THROW(CheckSemanticParams(plus, "code"));
 }

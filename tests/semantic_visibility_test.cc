@@ -72,10 +72,70 @@ TEST(SemanticVisibility, FootprintCutByTheEdgeOfViewIsSeenAtItsVisibleCentroid) 
   EXPECT_NEAR(c.y, 8.0 / 3.0, 1e-9);
 
   // Wholly inside, wholly outside, or around the camera: the footprint's centroid.
-  for (const Vec2 p : {Vec2{4.0, 0.5}, Vec2{-3.0, 0.0}, Vec2{0.0, 5.0}, Vec2{0.2, 0.1}}) {
+  for (const Vec2 p :
+       {Vec2{3.0, 0.5}, Vec2{-3.0, 0.0}, Vec2{0.0, 5.0}, Vec2{0.2, 0.1}, Vec2{5.0, 0.0}}) {
     c = model.VisibleCentroid(Box(p, 0.3, 1.0, 0.5), origin, 1.0, 0.0);
     EXPECT_NEAR(c.x, p.x, 1e-12);
     EXPECT_NEAR(c.y, p.y, 1e-12);
+  }
+}
+
+TEST(SemanticVisibility, FootprintBeyondTheMaximumDepthIsSeenByItsNearPart) {
+  // Maximum depth 4 m (the D435 presets), along the camera's axis. A 2 m x 1 m sofa centred
+  // 4 m ahead spans depths 3..5 m: the camera sees its near half, centroid (3.5, 0).
+  const SemanticMeasurementModel model = ModelWithHalfFov(M_PI / 4.0);
+  ASSERT_DOUBLE_EQ(model.params().max_range_m, 4.0);
+  const Pose2 origin{0.0, 0.0, 0.0};
+  Vec2 c = model.VisibleCentroid(Box({4.0, 0.0}, 0.0, 2.0, 1.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(c.x, 3.5, 1e-9);
+  EXPECT_NEAR(c.y, 0.0, 1e-9);
+  // Depth is along the axis, not the distance: the same sofa 30 degrees to the left, at the
+  // same depth, is cut at the same depth (x <= 4), not at 4 m from the camera.
+  const double y = 4.0 * std::tan(M_PI / 6.0);
+  c = model.VisibleCentroid(Box({4.0, y}, 0.0, 2.0, 1.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(c.x, 3.5, 1e-9);
+  EXPECT_NEAR(c.y, y, 1e-9);
+  // Cut by the depth and by the left edge (y = x) at once: the 2 m square centred on (3.5, 3.5)
+  // keeps the triangle (2.5, 2.5), (4, 2.5), (4, 4), centroid (3.5, 3).
+  c = model.VisibleCentroid(Box({3.5, 3.5}, 0.0, 2.0, 2.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(c.x, 3.5, 1e-9);
+  EXPECT_NEAR(c.y, 3.0, 1e-9);
+}
+
+TEST(SemanticVisibility, AnObservationSeenAtAnotherHeadingIsJudgedInThatView) {
+  // A look-around's observation carries the camera's heading when it saw it
+  // (view_yaw_rad). Seen from a pose turned by that heading, with the view straight ahead,
+  // the same object gives the same likelihood, cut by the same field of view.
+  // A 2 m bed 3 m away, 0.4 rad left of the view's axis: its far end is out of the view.
+  const double view = 1.1;
+  const Pose2 x{0.2, -0.1, 0.05};
+  const double at = x.yaw_rad + view + 0.4;
+  const Landmark bed = Box({x.x + 3.0 * std::cos(at), x.y + 3.0 * std::sin(at)}, 0.3, 2.0, 0.9);
+  auto landmarks = std::make_shared<LandmarkMap>();
+  landmarks->Add(bed);
+  const SemanticMeasurementModel model = ModelWithHalfFov(0.48, landmarks);
+  const Pose2 turned{x.x, x.y, x.yaw_rad + view};
+  const Vec2 seen =
+      model.VisibleCentroid(bed, turned, std::cos(turned.yaw_rad), std::sin(turned.yaw_rad));
+  ASSERT_GT(0.4 - std::atan2(seen.y, seen.x), 0.05);  // the cut moves the seen bearing
+  for (const double bearing : {view + 0.2, view + 0.3, view + 0.45}) {
+    SemanticObservation z;
+    z.cls = bed.cls;
+    z.range_m = 3.0;
+    z.bearing_rad = bearing;
+    z.view_yaw_rad = view;
+    SemanticObservation straight = z;
+    straight.bearing_rad = bearing - view;
+    straight.view_yaw_rad = 0.0;
+    EXPECT_NEAR(model.DetectionLogRatio(z, x, true, false),
+                model.DetectionLogRatio(straight, turned, true, false), 1e-9);
+    // Judged in the view of the current frame instead (view_yaw_rad 0), the bed would lie
+    // wholly outside the field of view and be expected at its whole centroid: another value.
+    SemanticObservation unturned = z;
+    unturned.view_yaw_rad = 0.0;
+    EXPECT_GT(std::abs(model.DetectionLogRatio(z, x, true, false) -
+                       model.DetectionLogRatio(unturned, x, true, false)),
+              1e-3);
   }
 }
 
