@@ -505,10 +505,17 @@ void TopDownRenderer::DrawOverlay(const TopDownScene& s, const TopDownView& v, c
   const TopDownHud& h = s.hud;
   std::vector<std::string> lines;
   lines.push_back(h.method.empty() ? std::string("localization") : h.method);
-  lines.push_back("iteration " + std::to_string(h.iteration) +
-                  Format("   t = %.1f s", h.sim_time_s));
-  lines.push_back("particles " + std::to_string(s.particle_x_m.size()));
-  lines.push_back(Format("Max_weight %.3f", h.max_weight));
+  if (h.iteration < 0) {
+    // A look-around: the robot turns in place before the filter has a belief.
+    lines.push_back(Format("looking around   t = %.1f s", h.sim_time_s));
+    lines.push_back("particles -");
+    lines.push_back("Max_weight -");
+  } else {
+    lines.push_back("iteration " + std::to_string(h.iteration) +
+                    Format("   t = %.1f s", h.sim_time_s));
+    lines.push_back("particles " + std::to_string(s.particle_x_m.size()));
+    lines.push_back(Format("Max_weight %.3f", h.max_weight));
+  }
   if (std::isfinite(h.error_m)) {
     lines.push_back(Format("error %.2f m", h.error_m) +
                     (std::isfinite(h.error_yaw_rad)

@@ -37,7 +37,7 @@ namespace semloc {
 // What the HUD prints. NaN errors print as "-" (no ground truth).
 struct TopDownHud {
   std::string method;  // "amcl", "semantic+"
-  int iteration = 0;   // filter updates so far
+  int iteration = 0;   // filter updates so far; negative: before the filter starts (a look-around)
   double sim_time_s = 0.0;
   double max_weight = 0.0;  // the paper's Max_weight
   double error_m = std::numeric_limits<double>::quiet_NaN();

@@ -86,13 +86,20 @@ TrialResult LocalizationTrial::Run() {
     double turned_rad = 0.0, last_yaw = sim.OdometryNow().pose.yaw_rad;
     double next_frame_rad = 0.0;
     while (!sim.controller()->Done() && sim.TimeS() < params_.max_sim_time_s) {
-      if (!sim.Step() || !localizer_) continue;
+      if (!sim.Step() || (!localizer_ && !observer_)) continue;
       const double yaw = sim.OdometryNow().pose.yaw_rad;
       turned_rad += std::abs(NormalizeAngle(yaw - last_yaw));
       last_yaw = yaw;
       if (turned_rad >= next_frame_rad) {
-        panorama.Add(observe(), sim.OdometryNow().pose);
+        if (localizer_) panorama.Add(observe(), sim.OdometryNow().pose);
         next_frame_rad = turned_rad + params_.look_around_frame_step_rad;
+        // The turn as the video shows it: the same frames for every method (the same motion),
+        // the camera's where a method has one, no belief yet.
+        if (observer_) {
+          observer_({kLookAroundIteration, sim.TimeS(), nullptr, &sim,
+                     localizer_ ? &frame : nullptr, std::numeric_limits<double>::quiet_NaN(),
+                     {}});
+        }
       }
     }
   }

@@ -53,8 +53,13 @@ struct TrialParams {
   std::shared_ptr<const OccupancyGrid> config_space;
 };
 
+// The iteration of the frames a trial hands out during a look-around, before the filter has a
+// belief (filter null).
+inline constexpr int kLookAroundIteration = -1;
+
 // What a trial hands to the caller once with the initial belief (iteration 0) and after every
-// filter update (videos, snapshots).
+// filter update (videos, snapshots); with a look-around, first once per look-around frame
+// step of the turn (iteration kLookAroundIteration, no filter).
 struct TrialFrame {
   int iteration = 0;
   double sim_time_s = 0.0;

@@ -11,8 +11,10 @@ namespace semloc {
 
 namespace {
 
+// Whether a snapshot is asked for at this iteration (never during a look-around).
 bool Listed(const std::vector<int>& iterations, int iteration) {
-  return std::find(iterations.begin(), iterations.end(), iteration) != iterations.end();
+  return iteration >= 0 &&
+         std::find(iterations.begin(), iterations.end(), iteration) != iterations.end();
 }
 
 std::unique_ptr<Mp4VideoWriter> OpenVideo(const TrialVideoOptions& o) {
@@ -67,6 +69,7 @@ TopDownScene MakeTopDownScene(const TrialFrame& f, const OccupancyGrid& grid,
     }
   }
   if (std::isfinite(f.max_weight)) s.hud.max_weight = f.max_weight;
+  if (f.iteration == kLookAroundIteration) s.hud.status = "the filter starts after the turn";
   s.twins = f.twins;
   if (!f.twins.empty()) {
     s.hud.status = std::to_string(f.twins.size()) + (f.twins.size() == 1 ? " twin" : " twins") +

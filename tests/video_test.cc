@@ -307,6 +307,60 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), result.summary.iterations + 1);
 }
 
+// With a look-around the video shows the turn first: one frame per look-around frame step
+// (2 pi / 0.45 rad: 14 of them, the first at the start), without a belief and without
+// snapshots; the snapshots of the iterations are the same files as without the turn.
+TEST(VideoTrialRecorder, ALookAroundIsShownBeforeTheInitialBelief) {
+  GeneratorParams gp;
+  gp.template_name = "paper";
+  gp.seed = 3;
+  const World world = GenerateWorld(gp);
+  const OccupancyGrid grid = RasterizeWorld(world);
+  AmclParams ap;
+  ap.max_particles = 1000;
+  const auto map = MakeAmclMap(grid, ap.laser_likelihood_max_dist);
+  SimulationParams sp;
+  sp.lidar = LidarParamsFor(sp.robot);
+  TrialParams tp;
+  tp.max_iterations = 3;
+  tp.look_around_rad = 2.0 * M_PI;
+  TempDir dir("video_turn");
+  TrialVideoOptions opt;
+  opt.video_path = dir.File("amcl.mp4");
+  opt.snapshot_dir = dir.File("snaps");
+  opt.snapshot_iterations = {0, 1};
+  opt.render.width = 320;
+  opt.render.height = 180;
+  TrialRecorder recorder(grid, nullptr, "amcl", opt);
+  LocalizationTrial trial(world, map, sp, ap, TrialStartPose(world, sp, 7, 0), 7, tp);
+  int turn_frames = 0, belief_frames = 0;
+  double last_turn_s = 0.0, first_belief_s = 0.0;
+  const TrialObserver record = recorder.Observer();
+  trial.SetObserver([&](const TrialFrame& f) {
+    if (f.iteration == kLookAroundIteration) {
+      EXPECT_EQ(f.filter, nullptr);
+      EXPECT_EQ(belief_frames, 0) << "the turn comes first";
+      ++turn_frames;
+      last_turn_s = f.sim_time_s;
+    } else {
+      ASSERT_NE(f.filter, nullptr);
+      if (belief_frames++ == 0) first_belief_s = f.sim_time_s;
+    }
+    record(f);
+  });
+  const TrialResult result = trial.Run();
+  recorder.Close();
+  EXPECT_EQ(turn_frames, static_cast<int>(std::ceil(2.0 * M_PI / tp.look_around_frame_step_rad)));
+  EXPECT_EQ(belief_frames, result.summary.iterations + 1);
+  EXPECT_GT(first_belief_s, last_turn_s);
+  EXPECT_EQ(recorder.frames_recorded(), turn_frames + belief_frames);
+  ASSERT_EQ(recorder.snapshots_written().size(), 2u);
+  EXPECT_EQ(recorder.snapshots_written()[0], SnapshotPath(opt.snapshot_dir, "amcl", 0));
+  cv::VideoCapture cap(opt.video_path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_COUNT), turn_frames + belief_frames);
+}
+
 }  // namespace
 }  // namespace semloc
 
