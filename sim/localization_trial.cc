@@ -96,8 +96,12 @@ TrialResult LocalizationTrial::Run() {
         // The turn as the video shows it: the same frames for every method (the same motion),
         // the camera's where a method has one, no belief yet.
         if (observer_) {
-          observer_({kLookAroundIteration, sim.TimeS(), nullptr, &sim,
-                     localizer_ ? &frame : nullptr, std::numeric_limits<double>::quiet_NaN(),
+          observer_({kLookAroundIteration,
+                     sim.TimeS(),
+                     nullptr,
+                     &sim,
+                     localizer_ ? &frame : nullptr,
+                     std::numeric_limits<double>::quiet_NaN(),
                      {}});
         }
       }
