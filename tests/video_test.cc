@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
@@ -267,19 +268,32 @@ TEST(VideoWriter, LeavesNothingWithoutClose) {
   EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
+// The paper world (generator seed 3), its ground-truth grid and an AMCL of `particles` on
+// it: what the recorder tests run a short trial in.
+struct PaperTrialSetup {
+  explicit PaperTrialSetup(int particles) {
+    GeneratorParams gp;
+    gp.template_name = "paper";
+    gp.seed = 3;
+    world = GenerateWorld(gp);
+    grid = RasterizeWorld(world);
+    amcl.max_particles = particles;
+    map = MakeAmclMap(grid, amcl.laser_likelihood_max_dist);
+    sim.lidar = LidarParamsFor(sim.robot);
+  }
+  World world;
+  OccupancyGrid grid;
+  AmclParams amcl;
+  std::shared_ptr<const AmclMap> map;
+  SimulationParams sim;
+};
+
 // A short AMCL trial in the paper world, recorded: one video frame per filter update and the
 // snapshots asked for.
 TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
-  GeneratorParams gp;
-  gp.template_name = "paper";
-  gp.seed = 3;
-  const World world = GenerateWorld(gp);
-  const OccupancyGrid grid = RasterizeWorld(world);
-  AmclParams ap;
-  ap.max_particles = 3000;
-  const auto map = MakeAmclMap(grid, ap.laser_likelihood_max_dist);
-  SimulationParams sp;
-  sp.lidar = LidarParamsFor(sp.robot);
+  const PaperTrialSetup s(3000);
+  const World& world = s.world;
+  const OccupancyGrid& grid = s.grid;
   TrialParams tp;
   tp.max_iterations = 6;
   const LandmarkMap landmarks = LandmarksFromWorld(world);
@@ -291,7 +305,7 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
   opt.render.width = 640;
   opt.render.height = 360;
   TrialRecorder recorder(grid, &landmarks, "amcl", opt);
-  LocalizationTrial trial(world, map, sp, ap, TrialStartPose(world, sp, 7, 0), 7, tp);
+  LocalizationTrial trial(world, s.map, s.sim, s.amcl, TrialStartPose(world, s.sim, 7, 0), 7, tp);
   trial.SetObserver(recorder.Observer());
   const TrialResult result = trial.Run();
   recorder.Close();
@@ -311,16 +325,7 @@ TEST(VideoTrialRecorder, RecordsATrialAsVideoAndSnapshots) {
 // (2 pi / 0.45 rad: 14 of them, the first at the start), without a belief and without
 // snapshots; the snapshots of the iterations are the same files as without the turn.
 TEST(VideoTrialRecorder, ALookAroundIsShownBeforeTheInitialBelief) {
-  GeneratorParams gp;
-  gp.template_name = "paper";
-  gp.seed = 3;
-  const World world = GenerateWorld(gp);
-  const OccupancyGrid grid = RasterizeWorld(world);
-  AmclParams ap;
-  ap.max_particles = 1000;
-  const auto map = MakeAmclMap(grid, ap.laser_likelihood_max_dist);
-  SimulationParams sp;
-  sp.lidar = LidarParamsFor(sp.robot);
+  const PaperTrialSetup s(1000);
   TrialParams tp;
   tp.max_iterations = 3;
   tp.look_around_rad = 2.0 * M_PI;
@@ -331,8 +336,9 @@ TEST(VideoTrialRecorder, ALookAroundIsShownBeforeTheInitialBelief) {
   opt.snapshot_iterations = {0, 1};
   opt.render.width = 320;
   opt.render.height = 180;
-  TrialRecorder recorder(grid, nullptr, "amcl", opt);
-  LocalizationTrial trial(world, map, sp, ap, TrialStartPose(world, sp, 7, 0), 7, tp);
+  TrialRecorder recorder(s.grid, nullptr, "amcl", opt);
+  LocalizationTrial trial(s.world, s.map, s.sim, s.amcl, TrialStartPose(s.world, s.sim, 7, 0), 7,
+                          tp);
   int turn_frames = 0, belief_frames = 0;
   double last_turn_s = 0.0, first_belief_s = 0.0;
   const TrialObserver record = recorder.Observer();
