@@ -195,6 +195,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
   r.seed = o.seed;
   r.start = rec.start;
   r.summary = rec.summary;
+  r.trace = rec.trace;
   r.wall_time_s = rec.wall_time_s;
   nlohmann::ordered_json j = TrialReportJson(r);
   j["trial"] = o.trial;
@@ -260,6 +261,7 @@ void LocalizeOnLog(const LocalizeOptions& o) {
   r.seed = o.seed;
   r.start = replay.start;
   r.summary = replay.summary;
+  r.trace = replay.trace;
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   nlohmann::ordered_json j = TrialReportJson(r);
   j["log"] = o.log;

@@ -172,6 +172,7 @@ TrialRecord TrialSetup::RunFrom(const std::string& method, int particles, int tr
   rec.seed = trial_seed;
   rec.start = start;
   rec.summary = r.summary;
+  rec.trace = r.trace;
   rec.wall_time_s = r.wall_time_s;
   return rec;
 }

@@ -21,6 +21,7 @@
 #include "localization/amcl_map.h"
 #include "localization/amcl_params.h"
 #include "localization/convergence.h"
+#include "localization/filter_trace.h"
 #include "robot/carmen_log.h"
 #include "worlds/geometry.h"
 
@@ -43,6 +44,7 @@ struct LogReplayParams {
 
 struct LogReplayResult {
   ConvergenceSummary summary;
+  FilterTrace trace;
   Pose2 start;  // ground truth at the first scan replayed
   size_t scans_replayed = 0;
   double distance_m = 0.0;  // ground-truth path length over the replayed scans

@@ -104,6 +104,8 @@ class SemanticLocalizer {
   // Max_weight of `filter` times the estimate's posterior among its open twins (f); the
   // filter's own Max_weight when no twin is open.
   double ReportedMaxWeight(const Amcl& filter) const;
+  // (f) how many twins are open (not yet told apart).
+  int open_twins() const { return static_cast<int>(twins_.size()); }
   // (f) the twins of `estimate` not yet told apart.
   std::vector<Pose2> TwinPoses(const Pose2& estimate) const;
 

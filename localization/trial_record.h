@@ -7,6 +7,7 @@
 #include <string>
 
 #include "localization/convergence.h"
+#include "localization/filter_trace.h"
 #include "worlds/geometry.h"
 
 namespace semloc {
@@ -18,6 +19,7 @@ struct TrialRecord {
   uint64_t seed = 0;  // the trial's own seed (simulation noise, wander, filter)
   Pose2 start;        // true start
   ConvergenceSummary summary;
+  FilterTrace trace;  // what Max_weight was made of, per update (the report's, not the tables')
   double wall_time_s = 0.0;
 };
 

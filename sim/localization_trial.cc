@@ -1,6 +1,7 @@
 #include "sim/localization_trial.h"
 
 #include <chrono>
+#include <utility>
 
 #include "localization/observation_panorama.h"
 #include "localization/particle_clusters.h"
@@ -132,6 +133,7 @@ TrialResult LocalizationTrial::Run() {
                {}});
   }
   ConvergenceTracker tracker(0.0);
+  FilterTrace trace;
   int after = 0;
   while (sim.TimeS() < params_.max_sim_time_s) {
     if (!sim.Step()) continue;
@@ -145,6 +147,8 @@ TrialResult LocalizationTrial::Run() {
     s.truth = sim.TruePose();
     s.particle_count = static_cast<int>(filter.particle_count());
     tracker.Add(s);
+    trace.Add({filter.max_weight(), static_cast<int>(filter.clusters().size()),
+               filter.injection_probability(), localizer_ ? localizer_->open_twins() : 0});
     const int iteration = tracker.Summary().iterations;
     if (observer_) {
       observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame, s.max_weight,
@@ -163,6 +167,7 @@ TrialResult LocalizationTrial::Run() {
   r.seed = seed_;
   r.start = start_;
   r.summary = tracker.Summary();
+  r.trace = std::move(trace);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

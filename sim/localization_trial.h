@@ -16,6 +16,7 @@
 #include "localization/amcl_map.h"
 #include "localization/amcl_params.h"
 #include "localization/convergence.h"
+#include "localization/filter_trace.h"
 #include "localization/semantic_localizer.h"
 #include "localization/semantic_observation.h"
 #include "sim/rgbd_camera.h"
@@ -79,6 +80,7 @@ struct TrialResult {
   uint64_t seed = 0;
   Pose2 start;
   ConvergenceSummary summary;
+  FilterTrace trace;  // one entry per filter update, as summary's curves
   double wall_time_s = 0.0;
 };
 

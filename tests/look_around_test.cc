@@ -256,6 +256,13 @@ TEST(LookAroundCli, TheReportSaysTheTrialBeganWithATurn) {
   const nlohmann::json t = nlohmann::json::parse(testing::ReadFile(d.File("t.json")));
   const nlohmann::json p = nlohmann::json::parse(testing::ReadFile(d.File("p.json")));
   EXPECT_TRUE(t["look_around"].get<bool>());
+  // The trace beside Max_weight, one entry per update: amcl has no twin guard.
+  ASSERT_EQ(t["filter_max_weight"].size(), t["max_weight"].size());
+  EXPECT_EQ(t["filter_max_weight"], t["max_weight"]);
+  EXPECT_EQ(t["open_twins"].size(), t["max_weight"].size());
+  EXPECT_EQ(t["clusters"].size(), t["max_weight"].size());
+  EXPECT_EQ(t["injection_probability"].size(), t["max_weight"].size());
+  for (const auto& n : t["open_twins"]) EXPECT_EQ(n.get<int>(), 0);
   EXPECT_FALSE(p["look_around"].get<bool>());
   EXPECT_EQ(t["start"], p["start"]);  // the same trial, from the same pose
   // The turn's 8.35 s come before the first of the two updates.

@@ -165,13 +165,22 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
   tp.max_iterations = 200;
 
   const int kTrials = 10;
-  int amcl_wrong = 0, plus_wrong = 0, plus_twins = 0;
+  int amcl_wrong = 0, plus_wrong = 0, plus_twins = 0, updates_with_twins = 0;
   for (int i = 0; i < kTrials; ++i) {
     const uint64_t seed = TrialSeed(1, i);
     const Pose2 start = TrialStartPose(world, sp, seed, i);
     LocalizationTrial amcl(world, map, sp, ap, start, seed, tp);
     const TrialResult a = amcl.Run();
     if (a.summary.converged && !a.summary.success) ++amcl_wrong;
+    // The trace: plain AMCL reports its own Max_weight, holds no twins and, with the
+    // TurtleBot3's recovery off, never injects.
+    ASSERT_EQ(a.trace.size(), a.summary.max_weight.size());
+    for (size_t k = 0; k < a.trace.size(); ++k) {
+      EXPECT_EQ(a.trace.filter_max_weight[k], a.summary.max_weight[k]);
+      EXPECT_EQ(a.trace.open_twins[k], 0);
+      EXPECT_EQ(a.trace.injection_probability[k], 0.0);
+      EXPECT_GE(a.trace.clusters[k], 1);
+    }
 
     LocalizationTrial t(world, map, sp, plus, start, seed, tp);
     auto localizer =
@@ -180,9 +189,23 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
     const TrialResult r = t.Run();
     if (r.summary.converged && !r.summary.success) ++plus_wrong;
     plus_twins += localizer->stats().twins_found;
+    // The guard's open twins are what keeps the reported Max_weight below the filter's own.
+    ASSERT_EQ(r.trace.size(), r.summary.max_weight.size());
+    for (size_t k = 0; k < r.trace.size(); ++k) {
+      const double reported = r.summary.max_weight[k], own = r.trace.filter_max_weight[k];
+      if (r.trace.open_twins[k] == 0) {
+        EXPECT_EQ(reported, own);
+      } else {
+        EXPECT_LT(reported, own);
+        ++updates_with_twins;
+      }
+      EXPECT_GE(r.trace.injection_probability[k], 0.0);
+      EXPECT_LE(r.trace.injection_probability[k], 1.0);
+    }
   }
   EXPECT_GE(amcl_wrong, 3) << "the identical rooms must fool plain AMCL";
   EXPECT_GT(plus_twins, 2 * kTrials) << "most trials must open the three twins of a room";
+  EXPECT_GT(updates_with_twins, kTrials * 20) << "identical rooms hold twins open for long";
   EXPECT_LE(plus_wrong, 1);
 }
 
