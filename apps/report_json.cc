@@ -26,13 +26,11 @@ nlohmann::ordered_json TrialReportJson(const TrialResult& r) {
   j["particle_count"] = s.particle_count;
   j["error_m"] = s.error_m;
   j["error_yaw"] = s.error_yaw;
-  // What Max_weight is made of (localization/filter_trace.h), when the run recorded it.
-  if (r.trace.size() == s.max_weight.size() && r.trace.size() > 0) {
-    j["filter_max_weight"] = r.trace.filter_max_weight;
-    j["clusters"] = r.trace.clusters;
-    j["injection_probability"] = r.trace.injection_probability;
-    j["open_twins"] = r.trace.open_twins;
-  }
+  // What Max_weight is made of (localization/filter_trace.h), one entry per update as well.
+  j["filter_max_weight"] = r.trace.filter_max_weight;
+  j["clusters"] = r.trace.clusters;
+  j["injection_probability"] = r.trace.injection_probability;
+  j["open_twins"] = r.trace.open_twins;
   return j;
 }
 

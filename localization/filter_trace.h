@@ -7,29 +7,21 @@
 // updates have not yet told apart.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace semloc {
 
-struct FilterTraceSample {
-  double filter_max_weight = 0.0;      // Amcl::max_weight, before the guard's scaling
-  int clusters = 0;                    // Amcl::clusters().size()
-  double injection_probability = 0.0;  // Amcl::injection_probability
-  int open_twins = 0;                  // SemanticLocalizer::open_twins (0 without a guard)
-};
+class Amcl;
 
 struct FilterTrace {
-  std::vector<double> filter_max_weight;
-  std::vector<int> clusters;
-  std::vector<double> injection_probability;
-  std::vector<int> open_twins;
+  std::vector<double> filter_max_weight;      // Amcl::max_weight, before the guard's scaling
+  std::vector<int> clusters;                  // Amcl::clusters().size()
+  std::vector<double> injection_probability;  // Amcl::injection_probability
+  std::vector<int> open_twins;                // SemanticLocalizer::open_twins (0 without a guard)
 
-  void Add(const FilterTraceSample& s) {
-    filter_max_weight.push_back(s.filter_max_weight);
-    clusters.push_back(s.clusters);
-    injection_probability.push_back(s.injection_probability);
-    open_twins.push_back(s.open_twins);
-  }
+  // Records `filter` after one of its updates, with the guard's open twins.
+  void Add(const Amcl& filter, int open_twins_now);
   size_t size() const { return filter_max_weight.size(); }
 };
 

@@ -51,8 +51,7 @@ LogReplayResult ReplayLogGlobal(const CarmenLog& log, std::shared_ptr<const Amcl
     r.pose = odom;
     if (!filter.Update(r, s.scan)) continue;
     tracker.Add(MakeConvergenceSample(filter, s.scan.stamp_s, s.pose));
-    result.trace.Add({filter.max_weight(), static_cast<int>(filter.clusters().size()),
-                      filter.injection_probability(), 0});
+    result.trace.Add(filter, 0);
     ++updates;
   }
   result.summary = tracker.Summary();

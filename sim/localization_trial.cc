@@ -147,8 +147,7 @@ TrialResult LocalizationTrial::Run() {
     s.truth = sim.TruePose();
     s.particle_count = static_cast<int>(filter.particle_count());
     tracker.Add(s);
-    trace.Add({filter.max_weight(), static_cast<int>(filter.clusters().size()),
-               filter.injection_probability(), localizer_ ? localizer_->open_twins() : 0});
+    trace.Add(filter, localizer_ ? localizer_->open_twins() : 0);
     const int iteration = tracker.Summary().iterations;
     if (observer_) {
       observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame, s.max_weight,
