@@ -217,6 +217,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
                        {"c_reject_blocked", sp2->reject_blocked},
                        {"d_measurement_model", sp2->measurement_model},
                        {"e_semantic_recovery", sp2->semantic_recovery},
+                       {"e_recovery_relative_fit", sp2->recovery_relative_fit},
                        {"f_ambiguity_guard", sp2->ambiguity_guard},
                        {"g_late_landmark_part", sp2->late_landmark_part},
                        {"h_initial_weights", sp2->initial_weights}}}};

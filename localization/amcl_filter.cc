@@ -171,10 +171,19 @@ void Amcl::Reweight(const LaserScan& scan) {
     beam_model_->LogLikelihoods(beams_, particles_, log_likelihood_, workers_.get());
   }
   if (extra_log_likelihood_) extra_log_likelihood_(particles_, log_likelihood_);
-  ApplyLogLikelihoods(log_likelihood_);
+  double log_reference = 0.0;
+  if (recovery_relative_fit_) {
+    log_reference = likelihood_field_ ? likelihood_field_->PerfectFitLogLikelihood(beams_)
+                                      : beam_model_->PerfectFitLogLikelihood(beams_);
+  }
+  ApplyLogLikelihoods(log_likelihood_, log_reference);
 }
 
 void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood) {
+  ApplyLogLikelihoods(log_likelihood, 0.0);
+}
+
+void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood, double log_reference) {
   const size_t n = particles_.size();
   assert(log_likelihood.size() == n);
   // w_i <- w_i p_i / sum_j w_j p_j, with p_i = exp(l_i) scaled by exp(-max l) first.
@@ -205,8 +214,8 @@ void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood) {
   // Lines 7, 9, 10 in the log domain: log w_avg = max l + log (sum_i w_i exp(l_i - max l)
   // / sum_i w_i) over the belief's particles.
   if (belief_posterior > 0.0 && belief_prior > 0.0) {
-    const double log_w_avg =
-        static_cast<double>(max_ll) + std::log(belief_posterior) - std::log(belief_prior);
+    const double log_w_avg = static_cast<double>(max_ll) + std::log(belief_posterior) -
+                             std::log(belief_prior) - log_reference;
     w_slow_.Add(log_w_avg);
     w_fast_.Add(log_w_avg);
   }
@@ -293,7 +302,31 @@ void Amcl::Resample() {
   std::swap(injected_, next_injected_);
 }
 
-void Amcl::ComputeEstimate() { clusterer_.Cluster(particles_, &clusters_); }
+void Amcl::ComputeEstimate() {
+  // The estimate and Max_weight are the belief's. The random poses injected at the last
+  // resampling are a search that no measurement has weighed yet (as for w_avg); counted now
+  // at the weight of a resampled copy, 2 % of them would hold Max_weight at 0.98 whatever
+  // the belief. They join it when the next update weighs them and resampling copies the
+  // ones that fit.
+  const size_t n = particles_.size();
+  size_t injected = 0;
+  for (size_t i = 0; i < injected_.size() && i < n; ++i) injected += injected_[i];
+  if (injected == 0 || injected == n || injected_.size() != n) {
+    clusterer_.Cluster(particles_, &clusters_);
+    return;
+  }
+  belief_view_.Resize(n - injected);
+  size_t out = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (injected_[i]) continue;
+    belief_view_.x_m[out] = particles_.x_m[i];
+    belief_view_.y_m[out] = particles_.y_m[i];
+    belief_view_.yaw_rad[out] = particles_.yaw_rad[i];
+    belief_view_.weight[out] = particles_.weight[i];
+    ++out;
+  }
+  clusterer_.Cluster(belief_view_, &clusters_);
+}
 
 ConvergenceSample MakeConvergenceSample(const Amcl& amcl, double sim_time_s, const Pose2& truth) {
   ConvergenceSample s;

@@ -10,8 +10,9 @@
 //              probability max(0, 1 - w_fast / w_slow), else a copy drawn with probability
 //              proportional to weight (lines 11-18), until the KLD bound for the number of
 //              occupied bins is met (table 8.4)
-//   Estimate   the particle clusters (particle_clusters.h); the estimate is the heaviest
-//              cluster's mean and Max_weight its weight
+//   Estimate   the particle clusters (particle_clusters.h) of the belief, less the random
+//              poses just injected (no measurement has weighed them yet); the estimate is
+//              the heaviest cluster's mean and Max_weight its weight
 //
 // Choices the book leaves open; ROS amcl / nav2_amcl make the same ones unless said otherwise:
 //  - An update runs only once the odometry moved more than update_min_d (Euclidean; ROS
@@ -27,6 +28,10 @@
 //    into randomness. (ROS breaks that loop differently, by resetting both averages after
 //    every injection; then a robot carried off gets one burst of random poses and, if that
 //    misses, never another.) The averages' start-up bias is corrected (amcl_recovery.h).
+//  - The estimate and Max_weight leave out the random poses injected at the last resampling,
+//    for the same reason: ROS amcl clusters them with the copies at equal weight, so an
+//    injection of 2 % holds Max_weight at 0.98 however the belief has collapsed. They count
+//    from the next update on, once weighed and resampled.
 //  - Resampling is systematic (table 4.4, O(N)): the maximum number of draws is taken by one
 //    systematic pass and visited in random order (a partial Fisher-Yates shuffle) while the
 //    KLD bound grows, so the first M of them are an unbiased sample for whatever M the bound
@@ -113,6 +118,13 @@ class Amcl {
   // Adds a measurement model to every Reweight (called once per filter update, only when the
   // scan has a usable beam); an empty function removes it.
   void SetExtraLogLikelihood(ExtraLogLikelihood model) { extra_log_likelihood_ = std::move(model); }
+  // Augmented MCL's w_avg measured against the scan's perfect fit (the model's
+  // PerfectFitLogLikelihood for the beams of the update) instead of absolutely. The absolute
+  // likelihood of a right pose falls wherever fewer beams return (from a room into a long
+  // corridor), which w_fast / w_slow cannot tell from a kidnapping; relative to the perfect
+  // fit it falls only when the particles explain the scan worse than they could. Off by
+  // default (ROS amcl's absolute w_avg); SemanticParams::recovery_relative_fit turns it on.
+  void SetRecoveryRelativeFit(bool relative) { recovery_relative_fit_ = relative; }
 
   // --- The filter ---------------------------------------------------------------------
   // One filter update from the odometry and scan of the same instant, when the motion since
@@ -157,6 +169,8 @@ class Amcl {
 
  private:
   Pose2 SampleInjectedPose();
+  // ApplyLogLikelihoods with w_avg taken relative to exp(log_reference).
+  void ApplyLogLikelihoods(std::span<const float> log_likelihood, double log_reference);
   // A new belief: equal weights, no injected particles, fresh averages, new estimate.
   void BeliefReplaced();
   uint64_t MotionStreamSeed() const;
@@ -174,6 +188,7 @@ class Amcl {
   ExtraLogLikelihood extra_log_likelihood_;
 
   ParticleSet particles_, next_;
+  ParticleSet belief_view_;  // the particles less the injected ones (ComputeEstimate)
   std::vector<float> log_likelihood_;
   std::vector<uint32_t> draws_;       // systematic draws (particle indices), then in random order
   std::vector<uint32_t> copies_;      // copies of each particle in the new set
@@ -192,6 +207,7 @@ class Amcl {
   int updates_since_resample_ = 0;
   bool resampled_ = false;
   LikelihoodAverage w_slow_, w_fast_;
+  bool recovery_relative_fit_ = false;
   double injection_probability_ = 0.0;
   // 1 for the particles that are random poses injected at the last resampling.
   std::vector<uint8_t> injected_, next_injected_;

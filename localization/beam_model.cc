@@ -7,8 +7,7 @@
 
 namespace semloc {
 
-float CastRay(const OccupancyGrid& grid, float x, float y, float dx, float dy,
-              float max_range_m) {
+float CastRay(const OccupancyGrid& grid, float x, float y, float dx, float dy, float max_range_m) {
   const float inv_res = static_cast<float>(1.0 / grid.resolution_m);
   const float gx = (x - static_cast<float>(grid.origin.x)) * inv_res;
   const float gy = (y - static_cast<float>(grid.origin.y)) * inv_res;
@@ -49,10 +48,21 @@ BeamModel::BeamModel(std::shared_ptr<const AmclMap> map, const BeamModelParams& 
 
 double BeamModel::BeamProbability(double z_m, double expected_m, double range_max_m) const {
   const double dz = z_m - expected_m;
-  double pz = params_.z_hit * std::exp(-(dz * dz) / (2.0 * params_.sigma_hit_m * params_.sigma_hit_m));
-  if (dz < 0.0) pz += params_.z_short * params_.lambda_short * std::exp(-params_.lambda_short * z_m);
+  double pz =
+      params_.z_hit * std::exp(-(dz * dz) / (2.0 * params_.sigma_hit_m * params_.sigma_hit_m));
+  if (dz < 0.0)
+    pz += params_.z_short * params_.lambda_short * std::exp(-params_.lambda_short * z_m);
   pz += params_.z_rand / range_max_m;
   return pz;
+}
+
+double BeamModel::PerfectFitLogLikelihood(const ScanBeams& beams) const {
+  double sum = 0.0;
+  for (size_t k = 0; k < beams.size(); ++k) {
+    const double pz = BeamProbability(beams.range_m[k], beams.range_m[k], beams.range_max_m);
+    sum += pz * pz * pz;
+  }
+  return std::log1p(sum);
 }
 
 void BeamModel::LogLikelihoods(const ScanBeams& beams, const ParticleSet& particles,

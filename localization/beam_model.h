@@ -40,8 +40,7 @@ struct BeamModelParams {
 // Distance (m) from (x, y) along the unit direction (dx, dy) to the first cell that is not
 // free (CellFree) or off the grid, by a grid traversal (Amanatides & Woo 1987); max_range_m
 // when none is met within it; 0 when (x, y) itself is not in a free cell.
-float CastRay(const OccupancyGrid& grid, float x, float y, float dx, float dy,
-              float max_range_m);
+float CastRay(const OccupancyGrid& grid, float x, float y, float dx, float dy, float max_range_m);
 
 class BeamModel {
  public:
@@ -53,6 +52,9 @@ class BeamModel {
 
   // pz of one beam measuring z_m where the map predicts expected_m.
   double BeamProbability(double z_m, double expected_m, double range_max_m) const;
+  // log p(z | x) of a pose at which the map predicts every beam's range exactly: the best any
+  // particle could score on this scan (LikelihoodFieldModel::PerfectFitLogLikelihood).
+  double PerfectFitLogLikelihood(const ScanBeams& beams) const;
   const BeamModelParams& params() const { return params_; }
 
  private:

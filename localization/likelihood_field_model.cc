@@ -18,6 +18,13 @@ double LikelihoodFieldModel::BeamProbability(double d_m, double range_max_m) con
   return params_.z_hit * std::exp(-(d * d) / denom) + params_.z_rand / range_max_m;
 }
 
+double LikelihoodFieldModel::PerfectFitLogLikelihood(const ScanBeams& beams) const {
+  const double k = static_cast<double>(beams.size());
+  if (k == 0.0) return 0.0;
+  const double pz = BeamProbability(0.0, beams.range_max_m);
+  return params_.product ? k * std::log(pz) : std::log1p(k * pz * pz * pz);
+}
+
 void LikelihoodFieldModel::BuildTable(double range_max_m) {
   const OccupancyGrid& g = map_->grid;
   stride_ = g.width + 2;
@@ -40,15 +47,15 @@ namespace {
 struct FieldKernel {
   const float* table;
   int stride;
-  float max_gx, max_gy;      // clamp bounds (the far border cells)
+  float max_gx, max_gy;  // clamp bounds (the far border cells)
   float inv_res, origin_gx, origin_gy;
-  const float* beam_gx;      // end points in cells, base frame
+  const float* beam_gx;  // end points in cells, base frame
   const float* beam_gy;
   size_t beams;
   const float* x;
   const float* y;
   const float* yaw;
-  float* sum;                // per particle: sum over beams of the table value
+  float* sum;  // per particle: sum over beams of the table value
 };
 
 // One particle; the reference the vector path reproduces bit for bit (same operations in

@@ -50,6 +50,11 @@ class LikelihoodFieldModel {
 
   // pz of an end point at distance d_m from the nearest obstacle (the tabulated function).
   double BeamProbability(double d_m, double range_max_m) const;
+  // log p(z | x) of a pose at which every one of these beams ends on an obstacle (d = 0): the
+  // best any particle could score on this scan. The scale of the scan's likelihood depends on
+  // how many beams returned (a room's walls all in range, a corridor's far ends not); this is
+  // that scale, for a fit that is relative to it (SemanticParams::recovery_relative_fit).
+  double PerfectFitLogLikelihood(const ScanBeams& beams) const;
   const LikelihoodFieldParams& params() const { return params_; }
   // Whether this CPU runs the AVX2 loop, and a switch to the plain loop (for the test that
   // the two agree bit for bit).

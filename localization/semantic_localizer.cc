@@ -93,6 +93,7 @@ void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {
   });
   if (params_.semantic_recovery) {
     filter.SetInjectionSampler([this](Rng& rng) { return proposal_.Sample(rng); });
+    filter.SetRecoveryRelativeFit(params_.recovery_relative_fit);
   }
 }
 

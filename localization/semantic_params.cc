@@ -21,6 +21,7 @@ SemanticParams SemanticPlusParams() {
   p.reject_blocked = true;
   p.measurement_model = true;
   p.semantic_recovery = true;
+  p.recovery_relative_fit = true;
   p.late_landmark_part = true;
   p.initial_weights = true;
   p.ambiguity_guard = true;
@@ -104,6 +105,7 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Integer<P>("max_rejections", &P::max_rejections, 1, 10000),
       Flag<P>("measurement_model", &P::measurement_model),
       Flag<P>("semantic_recovery", &P::semantic_recovery),
+      Flag<P>("recovery_relative_fit", &P::recovery_relative_fit),
       Flag<P>("late_landmark_part", &P::late_landmark_part),
       Flag<P>("initial_weights", &P::initial_weights),
       Flag<P>("ambiguity_guard", &P::ambiguity_guard),

@@ -103,6 +103,13 @@ struct SemanticParams {
   // Recovery needs recovery_alpha_slow / fast > 0; when both are 0 the ROS wiki's 0.001 and
   // 0.1 are used.
   bool semantic_recovery = false;
+  // With e: Augmented MCL's w_avg relative to the scan's perfect fit (Amcl::
+  // SetRecoveryRelativeFit), so that a robot walking from a room into a corridor, where fewer
+  // beams return and every pose scores lower, is not taken for kidnapped. With the absolute
+  // w_avg of ROS amcl a 100-room hotel's trials injected at 343 of 600 updates (trial 0,
+  // errands), and the injected poses in the rooms of the shared layout took the belief away
+  // from the truth twice (notes/semantic_results.md, session 12).
+  bool recovery_relative_fit = false;
   // (g) late landmark part: when the first frame made no pair (Algorithm 2 fell back to
   // uniform, as for most starts facing a wall), the first later frame with a pair replaces
   // epsilon of the particles by draws of its proposal, as Algorithm 2 would have at the start.

@@ -189,6 +189,57 @@ TEST(AmclHooks, ReplacedParticlesAndInjectionSampler) {
   EXPECT_GT(max_x - min_x, 8.0);
 }
 
+TEST(AmclHooks, InjectedPosesJoinTheEstimateOnlyOnceWeighed) {
+  const TestWorld& w = Office();
+  AmclParams p;
+  p.max_particles = 2000;
+  p.recovery_alpha_slow = 0.001;
+  p.recovery_alpha_fast = 0.1;
+  Amcl amcl(w.map, p, 3);
+  Rng rng(4);
+  const Pose2 start = RandomClearPose(*w.map, rng);
+  Pose2 far = RandomClearPose(*w.map, rng), other = RandomClearPose(*w.map, rng);
+  while (PositionError(far, start) < 3.0) far = RandomClearPose(*w.map, rng);
+  while (PositionError(other, start) < 3.0) other = RandomClearPose(*w.map, rng);
+  // Every random pose lands within 0.1 m of `far`: the injected ones make a cluster of their own.
+  amcl.SetInjectionSampler([&](Rng& r) {
+    return Pose2{far.x + r.Uniform(-0.1, 0.1), far.y + r.Uniform(-0.1, 0.1), far.yaw_rad};
+  });
+  amcl.InitializeGaussian(start, 0.05, 0.02);
+  const OdometryReading odom;  // the robot stands still; ForceUpdate runs the updates
+  for (int i = 0; i < 20; ++i) {
+    amcl.ForceUpdate();
+    ASSERT_TRUE(amcl.Update(odom, SimulateScan(w.grid, start, ScanSpec{}, rng)));
+  }
+  ASSERT_EQ(amcl.injection_probability(), 0.0);
+  // The scans now come from elsewhere: the fit drops and Augmented MCL injects, a few percent
+  // at the first such update (w_fast moves a tenth of the way).
+  amcl.ForceUpdate();
+  ASSERT_TRUE(amcl.Update(odom, SimulateScan(w.grid, other, ScanSpec{}, rng)));
+  ASSERT_GE(amcl.injection_probability(), 0.03);
+  ASSERT_TRUE(amcl.resampled_last_update());
+  int near_far = 0;
+  for (size_t i = 0; i < amcl.particle_count(); ++i) {
+    near_far += PositionError(amcl.particles().Pose(i), far) < 0.5;
+  }
+  const double injected_share =
+      static_cast<double>(near_far) / static_cast<double>(amcl.particle_count());
+  EXPECT_GE(injected_share, 0.02);
+  // Max_weight and the estimate are the belief's, which stays one cluster about the start;
+  // counted at a resampled copy's weight, the random poses would hold it at 1 - their share.
+  EXPECT_GT(amcl.max_weight(), 0.99);
+  EXPECT_GT(amcl.max_weight(), 1.0 - 0.5 * injected_share);
+  EXPECT_LT(PositionError(amcl.estimate(), start), 0.2);
+  // The next update weighs them (a bad fit at `far`) and they are in the belief from then on.
+  amcl.ForceUpdate();
+  ASSERT_TRUE(amcl.Update(odom, SimulateScan(w.grid, other, ScanSpec{}, rng)));
+  double weight_near_far = 0.0;
+  for (const ParticleCluster& c : amcl.clusters()) {
+    if (PositionError(c.mean, far) < 0.5) weight_near_far += c.weight;
+  }
+  EXPECT_GT(weight_near_far, 0.0);
+}
+
 TEST(AmclHooks, AnInitialBeliefWeighedByAMeasurementBeforeTheFirstUpdate) {
   const TestWorld& w = Office();
   AmclParams p;

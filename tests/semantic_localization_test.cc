@@ -325,7 +325,8 @@ struct PaperWorldFixture {
   }
 };
 
-TEST(SemanticRecovery, KidnappedRobotRecoversWithSemanticInjection) {
+// Tracks from a known start, carries the robot to another room and expects (e) to find it.
+void ExpectKidnappedRobotRecovers(SemanticParams params) {
   PaperWorldFixture fx;
   SimulationParams sp;
   sp.lidar = LidarParamsFor(sp.robot);
@@ -342,7 +343,6 @@ TEST(SemanticRecovery, KidnappedRobotRecoversWithSemanticInjection) {
   ap.recovery_alpha_slow = 0.001;
   ap.recovery_alpha_fast = 0.1;
   Amcl filter(fx.map, ap, 21);
-  SemanticParams params;
   params.semantic_recovery = true;  // (e), with (d) to tell the similar rooms apart
   params.measurement_model = true;
   SemanticLocalizer localizer(fx.landmarks, fx.map, params, 21);
@@ -391,6 +391,19 @@ TEST(SemanticRecovery, KidnappedRobotRecoversWithSemanticInjection) {
   EXPECT_GT(localizer.stats().frames, 0);
   ASSERT_GT(recovered_at, 0) << "not recovered in " << updates << " updates";
   EXPECT_LT(PositionError(filter.estimate(), sim->TruePose()), 0.5);
+}
+
+TEST(SemanticRecovery, KidnappedRobotRecoversWithSemanticInjection) {
+  ExpectKidnappedRobotRecovers(SemanticParams{});  // the book's injection rule
+}
+
+TEST(SemanticRecovery, KidnappedRobotRecoversWithSemanticPlusInjectionRule) {
+  // semantic+'s rule: w_avg relative to the scan's perfect fit.
+  const SemanticParams plus = SemanticPlusParams();
+  ASSERT_TRUE(plus.recovery_relative_fit);
+  SemanticParams params;
+  params.recovery_relative_fit = plus.recovery_relative_fit;
+  ExpectKidnappedRobotRecovers(params);
 }
 
 TEST(SemanticLocalizeCli, SemanticMethodNeedsTheLandmarkMap) {
