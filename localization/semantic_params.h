@@ -105,10 +105,10 @@ struct SemanticParams {
   bool semantic_recovery = false;
   // With e: Augmented MCL's w_avg relative to the scan's perfect fit (Amcl::
   // SetRecoveryRelativeFit), so that a robot walking from a room into a corridor, where fewer
-  // beams return and every pose scores lower, is not taken for kidnapped. With the absolute
-  // w_avg of ROS amcl a 100-room hotel's trials injected at 343 of 600 updates (trial 0,
-  // errands), and the injected poses in the rooms of the shared layout took the belief away
-  // from the truth twice (notes/semantic_results.md, session 12).
+  // beams return and every pose scores lower, is not taken for kidnapped. Measured on the
+  // 100-room hotel (10,000 particles, errands, 60 trials): 51 of 60, 1 wrong, median 250
+  // updates, against 50, 0 wrong, 281.5 with the absolute w_avg of ROS amcl
+  // (notes/semantic_results.md, session 12).
   bool recovery_relative_fit = false;
   // (g) late landmark part: when the first frame made no pair (Algorithm 2 fell back to
   // uniform, as for most starts facing a wall), the first later frame with a pair replaces
