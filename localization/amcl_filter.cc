@@ -114,6 +114,7 @@ void Amcl::WeighInitialBelief(std::span<const float> log_likelihood) {
 void Amcl::BeliefReplaced() {
   particles_.SetUniformWeights();
   injected_.assign(particles_.size(), 0);
+  injected_unweighed_ = false;
   w_slow_.Reset();
   w_fast_.Reset();
   injection_probability_ = 0.0;
@@ -190,6 +191,7 @@ void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood, double log
   float max_ll = -INFINITY;
   for (const float l : log_likelihood) max_ll = std::max(max_ll, l);
   if (!std::isfinite(max_ll)) return;  // every particle impossible: no information to use
+  injected_unweighed_ = false;         // the poses injected last have a weight of their own
   double total = 0.0;
   double belief_prior = 0.0, belief_posterior = 0.0;  // over the non-injected particles
   float* const w = particles_.weight.data();
@@ -300,6 +302,7 @@ void Amcl::Resample() {
   next_.SetUniformWeights();
   std::swap(particles_, next_);
   std::swap(injected_, next_injected_);
+  injected_unweighed_ = !injected_poses_.empty();
 }
 
 void Amcl::ComputeEstimate() {
@@ -309,9 +312,8 @@ void Amcl::ComputeEstimate() {
   // the belief. They join it when the next update weighs them and resampling copies the
   // ones that fit.
   const size_t n = particles_.size();
-  size_t injected = 0;
-  for (size_t i = 0; i < injected_.size() && i < n; ++i) injected += injected_[i];
-  if (injected == 0 || injected == n || injected_.size() != n) {
+  const size_t injected = injected_unweighed_ ? injected_poses_.size() : 0;
+  if (injected == 0 || injected == n) {  // nothing to leave out, or nothing else
     clusterer_.Cluster(particles_, &clusters_);
     return;
   }

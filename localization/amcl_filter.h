@@ -211,6 +211,9 @@ class Amcl {
   double injection_probability_ = 0.0;
   // 1 for the particles that are random poses injected at the last resampling.
   std::vector<uint8_t> injected_, next_injected_;
+  // Whether those poses (injected_poses_) are still unweighed: no update since the
+  // resampling that drew them (with resample_interval > 1 later updates weigh them first).
+  bool injected_unweighed_ = false;
 };
 
 // What a ConvergenceTracker is fed after an update: the heaviest cluster's weight, spread
