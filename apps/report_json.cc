@@ -31,6 +31,9 @@ nlohmann::ordered_json TrialReportJson(const TrialResult& r) {
   j["clusters"] = r.trace.clusters;
   j["injection_probability"] = r.trace.injection_probability;
   j["open_twins"] = r.trace.open_twins;
+  j["log_w_avg"] = r.trace.log_w_avg;  // NaN (nothing weighed) is written as null
+  j["log_w_avg_laser"] = r.trace.log_w_avg_laser;
+  j["detections"] = r.trace.detections;
   return j;
 }
 

@@ -164,20 +164,46 @@ void Amcl::Propagate(const Pose2& odom_prev, const Pose2& odom_now) {
 void Amcl::Reweight(const LaserScan& scan) {
   SelectBeams(scan, params_.laser_max_beams, params_.laser_min_range, params_.laser_max_range,
               &beams_);
-  if (beams_.empty()) return;  // nothing was measured: the belief stays as it is
+  log_w_avg_ = log_w_avg_laser_ = NAN;  // stay so when nothing is measured
+  if (beams_.empty()) return;           // nothing was measured: the belief stays as it is
   log_likelihood_.resize(particles_.size());
   if (likelihood_field_) {
     likelihood_field_->LogLikelihoods(beams_, particles_, log_likelihood_, workers_.get());
   } else {
     beam_model_->LogLikelihoods(beams_, particles_, log_likelihood_, workers_.get());
   }
-  if (extra_log_likelihood_) extra_log_likelihood_(particles_, log_likelihood_);
+  if (extra_log_likelihood_) {
+    laser_log_likelihood_.assign(log_likelihood_.begin(), log_likelihood_.end());
+    extra_log_likelihood_(particles_, log_likelihood_);
+  }
   double log_reference = 0.0;
   if (recovery_relative_fit_) {
     log_reference = likelihood_field_ ? likelihood_field_->PerfectFitLogLikelihood(beams_)
                                       : beam_model_->PerfectFitLogLikelihood(beams_);
   }
+  // The laser's own w_avg, on the prior weights (before ApplyLogLikelihoods replaces them).
+  const double log_w_avg_laser =
+      extra_log_likelihood_ ? BeliefLogMeanLikelihood(laser_log_likelihood_) - log_reference : NAN;
   ApplyLogLikelihoods(log_likelihood_, log_reference);
+  if (extra_log_likelihood_) log_w_avg_laser_ = log_w_avg_laser;
+}
+
+double Amcl::BeliefLogMeanLikelihood(std::span<const float> log_likelihood) const {
+  // log (sum_i w_i exp(l_i) / sum_i w_i) over the particles not just injected.
+  const size_t n = particles_.size();
+  float max_ll = -INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    if (!injected_[i]) max_ll = std::max(max_ll, log_likelihood[i]);
+  }
+  if (!std::isfinite(max_ll)) return NAN;
+  double prior = 0.0, posterior = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    if (injected_[i]) continue;
+    prior += particles_.weight[i];
+    posterior += particles_.weight[i] * std::exp(log_likelihood[i] - max_ll);
+  }
+  if (!(prior > 0.0 && posterior > 0.0)) return NAN;
+  return static_cast<double>(max_ll) + std::log(posterior) - std::log(prior);
 }
 
 void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood) {
@@ -187,6 +213,7 @@ void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood) {
 void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood, double log_reference) {
   const size_t n = particles_.size();
   assert(log_likelihood.size() == n);
+  log_w_avg_ = log_w_avg_laser_ = NAN;
   // w_i <- w_i p_i / sum_j w_j p_j, with p_i = exp(l_i) scaled by exp(-max l) first.
   float max_ll = -INFINITY;
   for (const float l : log_likelihood) max_ll = std::max(max_ll, l);
@@ -220,6 +247,8 @@ void Amcl::ApplyLogLikelihoods(std::span<const float> log_likelihood, double log
                              std::log(belief_prior) - log_reference;
     w_slow_.Add(log_w_avg);
     w_fast_.Add(log_w_avg);
+    log_w_avg_ = log_w_avg;
+    if (!extra_log_likelihood_) log_w_avg_laser_ = log_w_avg;
   }
   injection_probability_ = InjectionProbability(w_slow_, w_fast_);
 }

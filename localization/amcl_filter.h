@@ -158,6 +158,13 @@ class Amcl {
   bool resampled_last_update() const { return resampled_; }
   // max(0, 1 - w_fast / w_slow) after the last reweighting (the injection probability).
   double injection_probability() const { return injection_probability_; }
+  // log w_avg of the last reweighting (table 8.3 line 7, over the belief without the poses
+  // just injected; relative to the scan's perfect fit with SetRecoveryRelativeFit): what
+  // w_slow and w_fast averaged. NaN when the last update weighed nothing.
+  double log_w_avg() const { return log_w_avg_; }
+  // The same with the laser's likelihood alone, without the extra model (equal to log_w_avg
+  // when there is none): the part of an alarm the extra model (the camera) did not raise.
+  double log_w_avg_laser() const { return log_w_avg_laser_; }
   // The running averages of the likelihood (empty before the first reweighting).
   const LikelihoodAverage& w_slow() const { return w_slow_; }
   const LikelihoodAverage& w_fast() const { return w_fast_; }
@@ -171,6 +178,9 @@ class Amcl {
   Pose2 SampleInjectedPose();
   // ApplyLogLikelihoods with w_avg taken relative to exp(log_reference).
   void ApplyLogLikelihoods(std::span<const float> log_likelihood, double log_reference);
+  // log of the belief's mean likelihood exp(l_i) under the current weights, over the
+  // particles not just injected; NaN when none is possible.
+  double BeliefLogMeanLikelihood(std::span<const float> log_likelihood) const;
   // A new belief: equal weights, no injected particles, fresh averages, new estimate.
   void BeliefReplaced();
   uint64_t MotionStreamSeed() const;
@@ -190,6 +200,7 @@ class Amcl {
   ParticleSet particles_, next_;
   ParticleSet belief_view_;  // the particles less the injected ones (ComputeEstimate)
   std::vector<float> log_likelihood_;
+  std::vector<float> laser_log_likelihood_;  // the laser's part, kept when an extra model adds
   std::vector<uint32_t> draws_;       // systematic draws (particle indices), then in random order
   std::vector<uint32_t> copies_;      // copies of each particle in the new set
   std::vector<uint64_t> source_bin_;  // histogram bin of each particle
@@ -209,6 +220,7 @@ class Amcl {
   LikelihoodAverage w_slow_, w_fast_;
   bool recovery_relative_fit_ = false;
   double injection_probability_ = 0.0;
+  double log_w_avg_ = NAN, log_w_avg_laser_ = NAN;  // of the last reweighting
   // 1 for the particles that are random poses injected at the last resampling.
   std::vector<uint8_t> injected_, next_injected_;
   // Whether those poses (injected_poses_) are still unweighed: no update since the

@@ -76,6 +76,7 @@ void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {
     const std::vector<SemanticObservation> frame = source_();
     ++stats_.frames;
     proposal_.SetObservations(frame);
+    frame_detections_ = static_cast<int>(proposal_.observations().size());
     if (!params_.measurement_model) return;
     semantic_ll_.assign(particles.size(), 0.0f);
     proposal_.model().AddLogLikelihoods(proposal_.observations(), particles, semantic_ll_);
@@ -98,6 +99,7 @@ void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {
 }
 
 void SemanticLocalizer::AfterUpdate(Amcl& filter) {
+  frame_detections_ = 0;
   if (landmark_part_missing_ && !proposal_.empty()) {
     AddLateLandmarkPart(filter);
   } else if (params_.ambiguity_guard) {

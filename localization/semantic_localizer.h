@@ -106,6 +106,9 @@ class SemanticLocalizer {
   double ReportedMaxWeight(const Amcl& filter) const;
   // (f) how many twins are open (not yet told apart).
   int open_twins() const { return static_cast<int>(twins_.size()); }
+  // Detections in the frame the last filter update weighed (d, e, f); 0 once AfterUpdate ran,
+  // and always 0 for a method that takes no frame at every update.
+  int frame_detections() const { return frame_detections_; }
   // (f) the twins of `estimate` not yet told apart.
   std::vector<Pose2> TwinPoses(const Pose2& estimate) const;
 
@@ -179,7 +182,8 @@ class SemanticLocalizer {
   Rng rng_;  // initialisation and twin search
   ObservationSource source_;
   bool landmark_part_missing_ = false;  // (g): the initial belief fell back to uniform
-  std::vector<float> semantic_ll_;      // (d) one frame's log-likelihoods (reused)
+  int frame_detections_ = 0;
+  std::vector<float> semantic_ll_;  // (d) one frame's log-likelihoods (reused)
   SemanticLocalizerStats stats_;
 };
 

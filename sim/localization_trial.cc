@@ -147,7 +147,8 @@ TrialResult LocalizationTrial::Run() {
     s.truth = sim.TruePose();
     s.particle_count = static_cast<int>(filter.particle_count());
     tracker.Add(s);
-    trace.Add(filter, localizer_ ? localizer_->open_twins() : 0);
+    trace.Add(filter, localizer_ ? localizer_->open_twins() : 0,
+              localizer_ ? localizer_->frame_detections() : 0);
     const int iteration = tracker.Summary().iterations;
     if (observer_) {
       observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame, s.max_weight,

@@ -240,6 +240,54 @@ TEST(AmclHooks, InjectedPosesJoinTheEstimateOnlyOnceWeighed) {
   EXPECT_GT(weight_near_far, 0.0);
 }
 
+TEST(AmclHooks, LogWAvgIsTheBeliefsMeanLikelihoodAndItsLaserPart) {
+  const TestWorld& w = Office();
+  AmclParams p;
+  p.max_particles = 500;
+  p.recovery_alpha_slow = 0.001;
+  p.recovery_alpha_fast = 0.1;
+  Amcl amcl(w.map, p, 5);
+  Rng rng(6);
+  const Pose2 start = RandomClearPose(*w.map, rng);
+  amcl.InitializeGaussian(start, 0.05, 0.02);
+  const OdometryReading odom;
+  EXPECT_TRUE(std::isnan(amcl.log_w_avg()));  // nothing weighed yet
+  // The laser alone: both are log w_avg, which w_slow and w_fast average (one update: equal).
+  amcl.ForceUpdate();
+  ASSERT_TRUE(amcl.Update(odom, SimulateScan(w.grid, start, ScanSpec{}, rng)));
+  ASSERT_TRUE(std::isfinite(amcl.log_w_avg()));
+  EXPECT_EQ(amcl.log_w_avg(), amcl.log_w_avg_laser());
+  EXPECT_NEAR(amcl.w_fast().Log(), amcl.log_w_avg(), 1e-9);
+  // An extra model that multiplies half of the particles' likelihoods by e^-2 and leaves the
+  // rest: log w_avg = laser part + log(mean of the factors) when the laser likelihoods do not
+  // depend on which half (the particles alternate, so each half samples the same belief).
+  // Checked against the mean computed here from the laser alone.
+  std::vector<float> laser;
+  std::vector<float> prior;
+  amcl.SetExtraLogLikelihood([&](const ParticleSet& ps, std::span<float> ll) {
+    laser.assign(ll.begin(), ll.end());
+    prior.assign(ps.weight.begin(), ps.weight.end());
+    for (size_t i = 0; i < ll.size(); i += 2) ll[i] -= 2.0f;
+  });
+  amcl.ForceUpdate();
+  ASSERT_TRUE(amcl.Update(odom, SimulateScan(w.grid, start, ScanSpec{}, rng)));
+  ASSERT_FALSE(laser.empty());
+  double lmax = -INFINITY;
+  for (const float l : laser) lmax = std::max<double>(lmax, l);
+  double sum_w = 0.0, laser_sum = 0.0, both_sum = 0.0;
+  for (size_t i = 0; i < laser.size(); ++i) {
+    const double e = std::exp(laser[i] - lmax);
+    sum_w += prior[i];
+    laser_sum += prior[i] * e;
+    both_sum += prior[i] * e * (i % 2 == 0 ? std::exp(-2.0) : 1.0);
+  }
+  EXPECT_NEAR(amcl.log_w_avg_laser(), lmax + std::log(laser_sum / sum_w), 1e-4);
+  EXPECT_NEAR(amcl.log_w_avg(), lmax + std::log(both_sum / sum_w), 1e-4);
+  // Roughly half the mass loses a factor e^-2: log((1 + e^-2) / 2), -0.57.
+  EXPECT_NEAR(amcl.log_w_avg() - amcl.log_w_avg_laser(), std::log((1.0 + std::exp(-2.0)) / 2.0),
+              0.1);
+}
+
 TEST(AmclHooks, AnInitialBeliefWeighedByAMeasurementBeforeTheFirstUpdate) {
   const TestWorld& w = Office();
   AmclParams p;

@@ -166,6 +166,7 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
 
   const int kTrials = 10;
   int amcl_wrong = 0, plus_wrong = 0, plus_twins = 0, updates_with_twins = 0;
+  int frames_with_detections = 0;
   for (int i = 0; i < kTrials; ++i) {
     const uint64_t seed = TrialSeed(1, i);
     const Pose2 start = TrialStartPose(world, sp, seed, i);
@@ -180,6 +181,10 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
       EXPECT_EQ(a.trace.open_twins[k], 0);
       EXPECT_EQ(a.trace.injection_probability[k], 0.0);
       EXPECT_GE(a.trace.clusters[k], 1);
+      // No camera: w_avg is the laser's, and no frame is taken.
+      EXPECT_TRUE(std::isfinite(a.trace.log_w_avg[k]));
+      EXPECT_EQ(a.trace.log_w_avg[k], a.trace.log_w_avg_laser[k]);
+      EXPECT_EQ(a.trace.detections[k], 0);
     }
 
     LocalizationTrial t(world, map, sp, plus, start, seed, tp);
@@ -201,12 +206,18 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
       }
       EXPECT_GE(r.trace.injection_probability[k], 0.0);
       EXPECT_LE(r.trace.injection_probability[k], 1.0);
+      // The camera's term is relative to the best a frame could score (<= 0 at every
+      // particle), so it can only lower w_avg below the laser's part.
+      EXPECT_LE(r.trace.log_w_avg[k], r.trace.log_w_avg_laser[k] + 1e-6);
+      EXPECT_GE(r.trace.detections[k], 0);
+      frames_with_detections += r.trace.detections[k] > 0;
     }
   }
   EXPECT_GE(amcl_wrong, 3) << "the identical rooms must fool plain AMCL";
   EXPECT_GT(plus_twins, 2 * kTrials) << "most trials must open the three twins of a room";
   EXPECT_GT(updates_with_twins, kTrials * 20) << "identical rooms hold twins open for long";
   EXPECT_LE(plus_wrong, 1);
+  EXPECT_GT(frames_with_detections, kTrials) << "the rooms' furniture is seen at updates";
 }
 
 // An 8 m x 2 m hall, its own image under a half turn about its centre (4, 1): a robot at
