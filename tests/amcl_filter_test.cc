@@ -41,6 +41,14 @@ AmclParams MatchedOdometry(AmclParams p = {}) {
   return p;
 }
 
+// Augmented MCL on, at the ROS wiki's suggested rates (recovery_alpha_slow 0.001, fast 0.1);
+// nav2's defaults leave it off.
+AmclParams WithRecovery(AmclParams p = {}) {
+  p.recovery_alpha_slow = 0.001;
+  p.recovery_alpha_fast = 0.1;
+  return p;
+}
+
 TEST(AmclTracking, KnownStartKeepsErrorBelowTenCentimetresOnALongRun) {
   const TestWorld& w = Office();
   Rng pick(5);
@@ -98,12 +106,8 @@ bool RecoversFromKidnapping(int scenario, bool recovery, int after) {
   const TestWorld& w = Office();
   Rng pick(200 + scenario);
   const Pose2 start = RandomClearPose(*w.map, pick);
-  AmclParams p = MatchedOdometry();
+  AmclParams p = recovery ? WithRecovery(MatchedOdometry()) : MatchedOdometry();
   p.max_particles = 5000;
-  if (recovery) {
-    p.recovery_alpha_slow = 0.001;  // the ROS wiki's suggestion
-    p.recovery_alpha_fast = 0.1;
-  }
   Amcl amcl(w.map, p, 42 + scenario);
   amcl.InitializeGaussian(start, 0.1, 0.1);
   WanderingRobot robot(w.map, start, 3 + scenario);
@@ -191,10 +195,8 @@ TEST(AmclHooks, ReplacedParticlesAndInjectionSampler) {
 
 TEST(AmclHooks, InjectedPosesJoinTheEstimateOnlyOnceWeighed) {
   const TestWorld& w = Office();
-  AmclParams p;
+  AmclParams p = WithRecovery();
   p.max_particles = 2000;
-  p.recovery_alpha_slow = 0.001;
-  p.recovery_alpha_fast = 0.1;
   Amcl amcl(w.map, p, 3);
   Rng rng(4);
   const Pose2 start = RandomClearPose(*w.map, rng);
@@ -242,10 +244,8 @@ TEST(AmclHooks, InjectedPosesJoinTheEstimateOnlyOnceWeighed) {
 
 TEST(AmclHooks, LogWAvgIsTheBeliefsMeanLikelihoodAndItsLaserPart) {
   const TestWorld& w = Office();
-  AmclParams p;
+  AmclParams p = WithRecovery();
   p.max_particles = 500;
-  p.recovery_alpha_slow = 0.001;
-  p.recovery_alpha_fast = 0.1;
   Amcl amcl(w.map, p, 5);
   Rng rng(6);
   const Pose2 start = RandomClearPose(*w.map, rng);
@@ -319,13 +319,11 @@ ParticleSet ShortRun(uint64_t seed, int threads, LaserModelType model) {
   const TestWorld& w = Office();
   Rng pick(7);
   const Pose2 start = RandomClearPose(*w.map, pick);
-  AmclParams p = MatchedOdometry();
-  p.max_particles = 3000;  // three chunks and a remainder
+  AmclParams p = WithRecovery(MatchedOdometry());  // exercise injection too
+  p.max_particles = 3000;                          // three chunks and a remainder
   p.min_particles = 300;
   p.num_threads = threads;
   p.laser_model_type = model;
-  p.recovery_alpha_slow = 0.001;  // exercise injection too
-  p.recovery_alpha_fast = 0.1;
   Amcl amcl(w.map, p, seed);
   WanderingRobot robot(w.map, start, 8);
   RunTrial(amcl, robot, w, 15, 4);
