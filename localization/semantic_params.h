@@ -148,9 +148,17 @@ struct SemanticParams {
   double rival_min_weight = 0.01;
   // A twin opened late (the robot left a room whose layout is unique for a corridor that
   // has copies) is scored on this many past updates too, replayed at the twin's images of
-  // the past estimates: the room it came from speaks against the copies. 30 updates: about
-  // 7 m of travel at update_min_d 0.25 m. 0: twins start at even odds.
-  int twin_history_updates = 30;
+  // the past estimates: the room it came from speaks against the copies. 0: twins start at
+  // even odds. The history is what the filter itself has already weighed since it began
+  // tracking (it is cleared when the estimate jumps), so the longer, the closer the twin's
+  // odds are to the Bayes filter's; the bound is memory and the replay's cost. 400 updates:
+  // 100 m of travel at update_min_d 0.25 m, more than a tour of a generated hotel wing
+  // takes to leave a room of its own for a corridor that has copies. Measured on the
+  // 100-room hotel (10,000 particles, errands, 60 trials, seed 1): 54 of 60, 2 wrong, median
+  // 216.5 updates at 150 and at 400 (the same trials), against 51, 1 wrong, 250 at the
+  // earlier 30 (7 m), which forgot the room before the corridor's copies were met
+  // (notes/semantic_results.md, session 15).
+  int twin_history_updates = 400;
 };
 
 // Algorithm 2 as the paper runs it (all switches off).

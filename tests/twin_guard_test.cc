@@ -284,20 +284,23 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twi
   return localizer.ReportedMaxWeight(filter);
 }
 
-// Two identical 12 m x 2 m halls, one above the other (10 m apart), with the same three
-// landmarks near their right ends: a translation by (0, 10) is a landmark symmetry there. The
-// lower hall opens at its left end into a 6 m x 6 m room; the upper one ends in a wall. A
-// robot driving from the room along the lower hall meets the symmetry near the landmarks;
-// with the history the twin in the upper hall is scored on the room it came from and told
-// apart, without it the twin is as likely as the truth.
+// Two identical L m x 2 m halls (L = hall_length_m, 12 m unless said), one above the other
+// (10 m apart), with the same three landmarks near their right ends: a translation by (0, 10)
+// is a landmark symmetry there. The lower hall opens at its left end into a 6 m x 6 m room;
+// the upper one ends in a wall. A robot driving from the room along the lower hall, 0.25 m
+// per update, meets the symmetry near the landmarks; with a history that reaches back to the
+// room the twin in the upper hall is scored on the room it came from and told apart, without
+// it the twin is as likely as the truth.
 struct HallRun {
   int twins_found = 0, told_apart = 0;
   double reported_max_weight = 0.0;
 };
 
-HallRun DriveOutOfTheRoom(int history_updates) {
+HallRun DriveOutOfTheRoom(int history_updates, double hall_length_m = 12.0) {
   // Unknown around, as a built map is: free inside, one cell of wall around the free space.
-  OccupancyGrid g(400, 280, 0.05, Pose2{-7.0, -1.0, 0.0}, kCellUnknown);
+  const double l = hall_length_m;
+  OccupancyGrid g(static_cast<int>(std::lround((l + 8.0) / 0.05)), 280, 0.05,
+                  Pose2{-7.0, -1.0, 0.0}, kCellUnknown);
   auto carve = [&](double x0, double y0, double x1, double y1) {
     for (int y = 0; y < g.height; ++y) {
       for (int x = 0; x < g.width; ++x) {
@@ -307,8 +310,8 @@ HallRun DriveOutOfTheRoom(int history_updates) {
     }
   };
   carve(-6.0, 0.0, 0.1, 6.0);    // the room
-  carve(0.0, 0.0, 12.0, 2.0);    // the lower hall
-  carve(0.0, 10.0, 12.0, 12.0);  // the upper hall
+  carve(0.0, 0.0, l, 2.0);    // the lower hall
+  carve(0.0, 10.0, l, 12.0);  // the upper hall
   OccupancyGrid walled = g;
   for (int y = 1; y + 1 < g.height; ++y) {
     for (int x = 1; x + 1 < g.width; ++x) {
@@ -324,9 +327,9 @@ HallRun DriveOutOfTheRoom(int history_updates) {
   auto landmarks = std::make_shared<LandmarkMap>();
   for (const double dy : {0.0, 10.0}) {
     for (const auto& [cls, at] :
-         std::vector<std::pair<ObjectClass, Vec2>>{{ObjectClass::kChair, {8.0, 0.4}},
-                                                   {ObjectClass::kTable, {10.0, 1.6}},
-                                                   {ObjectClass::kPlant, {11.5, 0.3}}}) {
+         std::vector<std::pair<ObjectClass, Vec2>>{{ObjectClass::kChair, {l - 4.0, 0.4}},
+                                                   {ObjectClass::kTable, {l - 2.0, 1.6}},
+                                                   {ObjectClass::kPlant, {l - 0.5, 0.3}}}) {
       Landmark l;
       l.id = -1;
       l.cls = cls;
@@ -348,7 +351,8 @@ HallRun DriveOutOfTheRoom(int history_updates) {
   Rng rng(7);
   amcl_testing::ScanSpec spec;
   HallRun run;
-  for (int k = 0; k <= 48; ++k) {
+  const int updates = static_cast<int>(std::lround(l / 0.25));
+  for (int k = 0; k <= updates; ++k) {
     const Pose2 truth{-3.0 + 0.25 * k, 1.0, 0.0};
     std::vector<Pose2> poses;
     for (int i = 0; i < 500; ++i) {
@@ -376,6 +380,21 @@ TEST(TwinGuard, ATwinOpenedLateIsScoredOnThePlaceTheRobotCameFrom) {
   EXPECT_GE(without.twins_found, 1);
   EXPECT_EQ(without.told_apart, 0);
   EXPECT_LT(without.reported_max_weight, 0.7);
+}
+
+TEST(TwinGuard, TheDefaultHistoryReachesARoomLeftLongBefore) {
+  // A 40 m hall: the symmetry opens some 130 updates after the robot left the room, beyond a
+  // history of 30 updates (the default until session 15) and within the default's.
+  const int history = SemanticPlusParams().twin_history_updates;
+  EXPECT_GE(history, 160);
+  const HallRun remembered = DriveOutOfTheRoom(history, 40.0);
+  EXPECT_GE(remembered.twins_found, 1);
+  EXPECT_GE(remembered.told_apart, 1);
+  EXPECT_GT(remembered.reported_max_weight, 0.99);
+  const HallRun forgotten = DriveOutOfTheRoom(30, 40.0);
+  EXPECT_GE(forgotten.twins_found, 1);
+  EXPECT_EQ(forgotten.told_apart, 0);
+  EXPECT_LT(forgotten.reported_max_weight, 0.7);
 }
 
 TEST(TwinGuard, ARivalClusterIsRememberedWhenResamplingThinsItOut) {
