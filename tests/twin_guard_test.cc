@@ -309,9 +309,9 @@ HallRun DriveOutOfTheRoom(int history_updates, double hall_length_m = 12.0) {
       }
     }
   };
-  carve(-6.0, 0.0, 0.1, 6.0);    // the room
-  carve(0.0, 0.0, l, 2.0);    // the lower hall
-  carve(0.0, 10.0, l, 12.0);  // the upper hall
+  carve(-6.0, 0.0, 0.1, 6.0);  // the room
+  carve(0.0, 0.0, l, 2.0);     // the lower hall
+  carve(0.0, 10.0, l, 12.0);   // the upper hall
   OccupancyGrid walled = g;
   for (int y = 1; y + 1 < g.height; ++y) {
     for (int x = 1; x + 1 < g.width; ++x) {
