@@ -219,6 +219,7 @@ void LocalizeInWorld(const LocalizeOptions& o) {
                        {"e_semantic_recovery", sp2->semantic_recovery},
                        {"e_recovery_relative_fit", sp2->recovery_relative_fit},
                        {"f_ambiguity_guard", sp2->ambiguity_guard},
+                       {"f_estimate_hysteresis", sp2->estimate_hysteresis},
                        {"g_late_landmark_part", sp2->late_landmark_part},
                        {"h_initial_weights", sp2->initial_weights}}}};
   }

@@ -53,6 +53,7 @@ bool SemanticLocalizer::NeedsFramesEveryUpdate() const {
 }
 
 void SemanticLocalizer::Initialize(Amcl& filter, const std::vector<SemanticObservation>& frame) {
+  reported_estimate_.reset();
   proposal_.SetObservations(frame);
   const SemanticInitialization init =
       SampleInitialBelief(proposal_, *map_, filter.params().max_particles, params_.epsilon, rng_);
@@ -100,10 +101,18 @@ void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {
 
 void SemanticLocalizer::AfterUpdate(Amcl& filter) {
   frame_detections_ = 0;
+  // The place reported for the update just weighed: the next update's estimate stays there
+  // unless another cluster outweighs it (estimate_hysteresis).
+  if (params_.estimate_hysteresis) reported_estimate_ = ReportedCluster(filter).mean;
+  const int switches = stats_.twin_switches;
   if (landmark_part_missing_ && !proposal_.empty()) {
     AddLateLandmarkPart(filter);
   } else if (params_.ambiguity_guard) {
     GuardTwins(filter);
+  }
+  // A twin that took the belief moved every particle: the reported place moves with them.
+  if (params_.estimate_hysteresis && stats_.twin_switches != switches) {
+    reported_estimate_ = filter.estimate();
   }
 }
 
@@ -138,10 +147,28 @@ void SemanticLocalizer::AddLateLandmarkPart(Amcl& filter) {
   if (drawn > 0) filter.SetParticles(poses);
 }
 
+const ParticleCluster& SemanticLocalizer::ReportedCluster(const Amcl& filter) const {
+  const std::vector<ParticleCluster>& clusters = filter.clusters();
+  const ParticleCluster& heaviest = clusters.front();
+  if (!params_.estimate_hysteresis || !reported_estimate_) return heaviest;
+  const ParticleCluster* here = nullptr;
+  for (const ParticleCluster& c : clusters) {
+    if (PositionError(c.mean, *reported_estimate_) < params_.twin_separation_m &&
+        (here == nullptr || c.weight > here->weight)) {
+      here = &c;
+    }
+  }
+  if (here == nullptr || !(here->weight > 0.0) ||
+      std::log(heaviest.weight / here->weight) > params_.twin_switch_log_ratio) {
+    return heaviest;
+  }
+  return *here;
+}
+
 double SemanticLocalizer::ReportedMaxWeight(const Amcl& filter) const {
   double odds = 1.0;
   for (const TwinHypothesis& t : twins_) odds += std::exp(std::min(t.log_odds, 50.0));
-  return filter.max_weight() / odds;
+  return ReportedCluster(filter).weight / odds;
 }
 
 std::vector<Pose2> SemanticLocalizer::TwinPoses(const Pose2& estimate) const {

@@ -52,6 +52,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -101,8 +102,12 @@ class SemanticLocalizer {
   // (g) and (f) after each filter update (nothing unless late_landmark_part or
   // ambiguity_guard is on).
   void AfterUpdate(Amcl& filter);
-  // Max_weight of `filter` times the estimate's posterior among its open twins (f); the
-  // filter's own Max_weight when no twin is open.
+  // The particle cluster reported as the estimate: the filter's heaviest, or with
+  // estimate_hysteresis the one at the place reported at the last update while no other
+  // outweighs it by twin_switch_log_ratio.
+  const ParticleCluster& ReportedCluster(const Amcl& filter) const;
+  // The weight of ReportedCluster times the estimate's posterior among its open twins (f);
+  // the filter's own Max_weight when no twin is open and the estimate is the heaviest.
   double ReportedMaxWeight(const Amcl& filter) const;
   // (f) how many twins are open (not yet told apart).
   int open_twins() const { return static_cast<int>(twins_.size()); }
@@ -175,6 +180,7 @@ class SemanticLocalizer {
   std::deque<PastUpdate> history_;
   bool tracking_ = false;
   Pose2 last_estimate_;
+  std::optional<Pose2> reported_estimate_;  // ReportedCluster's mean at the last update
 
   std::shared_ptr<const AmclMap> map_;
   SemanticParams params_;

@@ -26,6 +26,7 @@ SemanticParams SemanticPlusParams() {
   p.initial_weights = true;
   p.ambiguity_guard = true;
   p.grid_twins = true;
+  p.estimate_hysteresis = true;
   return p;
 }
 
@@ -110,6 +111,7 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Flag<P>("initial_weights", &P::initial_weights),
       Flag<P>("ambiguity_guard", &P::ambiguity_guard),
       Flag<P>("grid_twins", &P::grid_twins),
+      Flag<P>("estimate_hysteresis", &P::estimate_hysteresis),
       Real<P>("twin_told_apart_log_ratio", &P::twin_told_apart_log_ratio, 0.0, 1000.0, true),
       Real<P>("twin_switch_log_ratio", &P::twin_switch_log_ratio, 0.0, 1000.0, true),
       Real<P>("twin_separation_m", &P::twin_separation_m, 0.0, 1000.0, true),

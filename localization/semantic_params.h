@@ -130,6 +130,15 @@ struct SemanticParams {
   // image in a building whose far side is the near side turned by 180 degrees. Landmark
   // symmetries cannot see those: nothing of the camera's is there. Only with ambiguity_guard.
   bool grid_twins = false;
+  // The estimate's hysteresis: the estimate reported (and its Max_weight and spread) stays
+  // with the particle cluster at the place reported at the last update (within
+  // twin_separation_m) until another cluster outweighs it by twin_switch_log_ratio, the
+  // margin by which a twin takes the belief. A burst of injected poses, or a rival mode that
+  // swells for an update, does not move the estimate across the building and back; a belief
+  // that really moves elsewhere leaves the old cluster to thin out, and the estimate follows
+  // within a few updates. Convergence is not changed by it: a cluster of 0.99 outweighs any
+  // other by more than log 20. Nothing inside the filter uses it.
+  bool estimate_hysteresis = false;
   // A twin is told apart when the updates have made it this much less likely than the
   // estimate (log odds; 6.9: 1000 to 1, so that three twins left at that level hold the
   // estimate's posterior above 0.99), and takes the belief when it is this much likelier

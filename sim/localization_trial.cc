@@ -142,8 +142,11 @@ TrialResult LocalizationTrial::Run() {
     s.sim_time_s = sim.TimeS();
     // With the twin guard (f) the estimate's posterior among its twins counts as well.
     s.max_weight = localizer_ ? localizer_->ReportedMaxWeight(filter) : filter.max_weight();
-    s.spread_m = PositionSpread(filter.best_cluster());
-    s.estimate = filter.estimate();
+    // With semantic+'s hysteresis (f) the estimate is the cluster at the place reported last.
+    const ParticleCluster& reported =
+        localizer_ ? localizer_->ReportedCluster(filter) : filter.best_cluster();
+    s.spread_m = PositionSpread(reported);
+    s.estimate = reported.mean;
     s.truth = sim.TruePose();
     s.particle_count = static_cast<int>(filter.particle_count());
     tracker.Add(s);
@@ -152,7 +155,8 @@ TrialResult LocalizationTrial::Run() {
     const int iteration = tracker.Summary().iterations;
     if (observer_) {
       observer_({iteration, sim.TimeS(), &filter, &sim, camera_frame, s.max_weight,
-                 localizer_ ? localizer_->TwinPoses(filter.estimate()) : std::vector<Pose2>{}});
+                 localizer_ ? localizer_->TwinPoses(filter.estimate()) : std::vector<Pose2>{},
+                 &reported});
     }
     // After the report of this update: twins seeded now are judged by the next laser update.
     if (localizer_) localizer_->AfterUpdate(filter);

@@ -72,6 +72,9 @@ struct TrialFrame {
   // apart (semantic+, switch f).
   double max_weight = std::numeric_limits<double>::quiet_NaN();
   std::vector<Pose2> twins;
+  // The particle cluster the trial reports as the estimate (semantic+'s hysteresis may keep
+  // it at the place reported last); null before the first update: the filter's heaviest.
+  const ParticleCluster* estimate = nullptr;
 };
 
 struct TrialResult {

@@ -62,7 +62,7 @@ TopDownScene MakeTopDownScene(const TrialFrame& f, const OccupancyGrid& grid,
     s.particle_yaw_rad = p.yaw_rad;
     s.particle_weight = p.weight;
     if (!f.filter->clusters().empty()) {
-      const ParticleCluster& best = f.filter->best_cluster();
+      const ParticleCluster& best = f.estimate ? *f.estimate : f.filter->best_cluster();
       s.estimate = best.mean;
       s.estimate_covariance = best.covariance;
       s.hud.max_weight = best.weight;

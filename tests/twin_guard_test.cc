@@ -194,12 +194,17 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
     const TrialResult r = t.Run();
     if (r.summary.converged && !r.summary.success) ++plus_wrong;
     plus_twins += localizer->stats().twins_found;
-    // The guard's open twins are what keeps the reported Max_weight below the filter's own.
+    // The guard's open twins keep the reported Max_weight below the filter's own; with none
+    // open only the estimate's hysteresis can, within its margin.
     ASSERT_EQ(r.trace.size(), r.summary.max_weight.size());
     for (size_t k = 0; k < r.trace.size(); ++k) {
       const double reported = r.summary.max_weight[k], own = r.trace.filter_max_weight[k];
       if (r.trace.open_twins[k] == 0) {
-        EXPECT_EQ(reported, own);
+        // The estimate is the heaviest cluster or, held by the hysteresis, one that the
+        // heaviest outweighs by at most twin_switch_log_ratio.
+        EXPECT_LE(reported, own);
+        EXPECT_GE(reported,
+                  own * std::exp(-SemanticPlusParams().twin_switch_log_ratio) - 1e-12);
       } else {
         EXPECT_LT(reported, own);
         ++updates_with_twins;
@@ -405,6 +410,66 @@ TEST(TwinGuard, ARivalClusterIsRememberedWhenResamplingThinsItOut) {
   const double forgotten = ReportedAfterThinning(0.0, &rivals);
   EXPECT_EQ(rivals, 0);
   EXPECT_GT(forgotten, 0.99);
+}
+
+// Two places 4 m apart in the hall; the belief's share at the first is `at_first` (the rest
+// at the second), set directly, one update after another.
+struct HysteresisRun {
+  std::vector<Pose2> reported;
+  std::vector<double> reported_max_weight;
+  std::vector<Pose2> heaviest;
+};
+
+HysteresisRun ShiftTheBelief(bool hysteresis, const std::vector<double>& at_first) {
+  const auto map = SymmetricHall();
+  AmclParams ap;
+  ap.max_particles = 2000;
+  Amcl filter(map, ap, 3);
+  SemanticParams sp = SemanticPlusParams();
+  sp.estimate_hysteresis = hysteresis;
+  sp.ambiguity_guard = false;  // the hysteresis by itself: no twins, no rivals
+  SemanticLocalizer localizer(std::make_shared<const LandmarkMap>(), map, sp, 5);
+  const Pose2 first{2.0, 1.0, 0.0}, second{6.0, 1.0, M_PI};
+  Rng rng(7);
+  HysteresisRun run;
+  for (const double share : at_first) {
+    std::vector<Pose2> poses;
+    const int n_first = static_cast<int>(std::lround(share * 2000));
+    for (int i = 0; i < 2000; ++i) {
+      const Pose2& p = i < n_first ? first : second;
+      poses.push_back({p.x + rng.Normal(0.0, 0.05), p.y + rng.Normal(0.0, 0.05),
+                       p.yaw_rad + rng.Normal(0.0, 0.02)});
+    }
+    filter.SetParticles(poses);
+    run.reported.push_back(localizer.ReportedCluster(filter).mean);
+    run.reported_max_weight.push_back(localizer.ReportedMaxWeight(filter));
+    run.heaviest.push_back(filter.estimate());
+    localizer.AfterUpdate(filter);
+  }
+  return run;
+}
+
+TEST(TwinGuard, TheEstimateStaysAtItsPlaceUntilAnotherOutweighsItTwentyTimes) {
+  // 70 % at the first place, then a burst that gives the second 60 % and 90 % (1.5 and 9
+  // times the first's weight), then 99.5 % (199 times): only the last moves the estimate.
+  const std::vector<double> shares = {0.7, 0.4, 0.1, 0.005, 0.005};
+  const HysteresisRun with = ShiftTheBelief(true, shares);
+  const Pose2 first{2.0, 1.0, 0.0}, second{6.0, 1.0, M_PI};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(PositionError(with.reported[k], first), 0.1) << "update " << k;
+    EXPECT_NEAR(with.reported_max_weight[k], shares[k], 0.02) << "update " << k;
+  }
+  EXPECT_LT(PositionError(with.heaviest[1], second), 0.1) << "the filter's own mode moved";
+  for (int k = 3; k < 5; ++k) {
+    EXPECT_LT(PositionError(with.reported[k], second), 0.1) << "update " << k;
+    EXPECT_NEAR(with.reported_max_weight[k], 0.995, 0.01) << "update " << k;
+  }
+  // Without it the estimate follows the heaviest cluster at once, back and forth.
+  const HysteresisRun without = ShiftTheBelief(false, {0.7, 0.4, 0.7});
+  EXPECT_LT(PositionError(without.reported[0], first), 0.1);
+  EXPECT_LT(PositionError(without.reported[1], second), 0.1);
+  EXPECT_NEAR(without.reported_max_weight[1], 0.6, 0.02);
+  EXPECT_LT(PositionError(without.reported[2], first), 0.1);
 }
 
 TEST(TwinGuard, TheGridsHalfTurnIsATwinWithoutAnyRival) {
