@@ -104,15 +104,10 @@ void SemanticLocalizer::AfterUpdate(Amcl& filter) {
   // The place reported for the update just weighed: the next update's estimate stays there
   // unless another cluster outweighs it (estimate_hysteresis).
   if (params_.estimate_hysteresis) reported_estimate_ = ReportedCluster(filter).mean;
-  const int switches = stats_.twin_switches;
   if (landmark_part_missing_ && !proposal_.empty()) {
     AddLateLandmarkPart(filter);
   } else if (params_.ambiguity_guard) {
     GuardTwins(filter);
-  }
-  // A twin that took the belief moved every particle: the reported place moves with them.
-  if (params_.estimate_hysteresis && stats_.twin_switches != switches) {
-    reported_estimate_ = filter.estimate();
   }
 }
 
@@ -435,6 +430,8 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
     for (PastUpdate& u : history_) u.estimate = t.Compose(u.estimate);
     twins_ = std::move(moved);
     filter.SetParticles(poses);
+    // The reported place (estimate_hysteresis) moves with the particles.
+    if (reported_estimate_) reported_estimate_ = filter.estimate();
     estimate = t.Compose(estimate);
     ++stats_.twin_switches;
   }

@@ -203,8 +203,7 @@ TEST(TwinGuard, IdenticalRoomsAreNotReportedAsLocalized) {
         // The estimate is the heaviest cluster or, held by the hysteresis, one that the
         // heaviest outweighs by at most twin_switch_log_ratio.
         EXPECT_LE(reported, own);
-        EXPECT_GE(reported,
-                  own * std::exp(-SemanticPlusParams().twin_switch_log_ratio) - 1e-12);
+        EXPECT_GE(reported, own * std::exp(-SemanticPlusParams().twin_switch_log_ratio) - 1e-12);
       } else {
         EXPECT_LT(reported, own);
         ++updates_with_twins;
@@ -237,6 +236,14 @@ std::shared_ptr<const AmclMap> SymmetricHall() {
   return MakeAmclMap(std::move(g), 2.0);
 }
 
+// n poses scattered about p as one compact particle cluster (0.05 m, 0.02 rad).
+void AppendAround(const Pose2& p, int n, Rng& rng, std::vector<Pose2>* out) {
+  for (int i = 0; i < n; ++i) {
+    out->push_back({p.x + rng.Normal(0.0, 0.05), p.y + rng.Normal(0.0, 0.05),
+                    p.yaw_rad + rng.Normal(0.0, 0.02)});
+  }
+}
+
 // The belief holds two clusters, 70 % at the truth and 30 % at its image, then resampling
 // thins the second out: with rival tracking the guard remembers it and Max_weight stays at
 // the estimate's share, since nothing seen since tells the two apart; without, the filter
@@ -255,10 +262,7 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twi
   const Pose2 truth{2.0, 1.0, 0.0}, image{6.0, 1.0, M_PI};
   Rng rng(7);
   auto around = [&](const Pose2& p, int n, std::vector<Pose2>* out) {
-    for (int i = 0; i < n; ++i) {
-      out->push_back({p.x + rng.Normal(0.0, 0.05), p.y + rng.Normal(0.0, 0.05),
-                      p.yaw_rad + rng.Normal(0.0, 0.02)});
-    }
+    AppendAround(p, n, rng, out);
   };
   std::vector<Pose2> poses;
   around(truth, 1400, &poses);
@@ -435,11 +439,8 @@ HysteresisRun ShiftTheBelief(bool hysteresis, const std::vector<double>& at_firs
   for (const double share : at_first) {
     std::vector<Pose2> poses;
     const int n_first = static_cast<int>(std::lround(share * 2000));
-    for (int i = 0; i < 2000; ++i) {
-      const Pose2& p = i < n_first ? first : second;
-      poses.push_back({p.x + rng.Normal(0.0, 0.05), p.y + rng.Normal(0.0, 0.05),
-                       p.yaw_rad + rng.Normal(0.0, 0.02)});
-    }
+    AppendAround(first, n_first, rng, &poses);
+    AppendAround(second, 2000 - n_first, rng, &poses);
     filter.SetParticles(poses);
     run.reported.push_back(localizer.ReportedCluster(filter).mean);
     run.reported_max_weight.push_back(localizer.ReportedMaxWeight(filter));
