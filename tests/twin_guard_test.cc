@@ -261,12 +261,9 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twi
   localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
   const Pose2 truth{2.0, 1.0, 0.0}, image{6.0, 1.0, M_PI};
   Rng rng(7);
-  auto around = [&](const Pose2& p, int n, std::vector<Pose2>* out) {
-    AppendAround(p, n, rng, out);
-  };
   std::vector<Pose2> poses;
-  around(truth, 1400, &poses);
-  around(image, 600, &poses);
+  AppendAround(truth, 1400, rng, &poses);
+  AppendAround(image, 600, rng, &poses);
   filter.SetParticles(poses);
   amcl_testing::ScanSpec spec;
   const OdometryReading odom{0.0, Pose2{}, 0.0, 0.0};
@@ -278,7 +275,7 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twi
   update();
   EXPECT_NEAR(filter.max_weight(), 0.7, 0.05);
   poses.clear();
-  around(truth, 2000, &poses);
+  AppendAround(truth, 2000, rng, &poses);
   filter.SetParticles(poses);
   for (int i = 0; i < 3; ++i) update();
   EXPECT_GT(filter.max_weight(), 0.99);
