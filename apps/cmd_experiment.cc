@@ -44,6 +44,7 @@ struct ExperimentOptions {
   int max_iterations = 200;
   double max_sim_time_s = 300.0;
   std::string motion = "wander";
+  std::string camera_preset = "d435_320x240";
   bool look_around = false;
   bool plots = true;
 };
@@ -82,6 +83,7 @@ nlohmann::ordered_json PlanJson(const ExperimentPlan& plan, const ExperimentOpti
   j["max_sim_time_s"] = o.max_sim_time_s;
   j["motion"] = o.motion;
   j["look_around"] = o.look_around;
+  j["camera_preset"] = o.camera_preset;
   j["shard"] = std::to_string(plan.shard_index + 1) + "/" + std::to_string(plan.shard_count);
   return j;
 }
@@ -147,6 +149,7 @@ void RunExperiment(const ExperimentOptions& o) {
   setup.max_sim_time_s = o.max_sim_time_s;
   setup.motion = ParseTrialMotion(o.motion, "--motion");
   setup.look_around = o.look_around;
+  setup.camera_preset = o.camera_preset;
   const TrialSetup trials(setup, plan.methods);
 
   const std::vector<TrialTask> tasks = PlanTasks(plan);
@@ -223,7 +226,7 @@ void MergeExperiments(const std::vector<std::string>& dirs, const std::string& o
       throw InputError(plan_path, 0, "",
                        "belongs to another experiment than " + dirs.front() +
                            " (world, map, methods, particles, trials, seed, "
-                           "caps, motion or look-around differ)");
+                           "caps, motion, look-around or camera differ)");
     }
     ExperimentPlan p;
     ParseShard(plan["shard"].get<std::string>(), p);
@@ -313,6 +316,10 @@ void AddExperimentCommands(CLI::App& app) {
   exp->add_flag("--look-around", o.look_around,
                 "Every trial begins with a full turn in place before the filter starts (the same "
                 "for every method); the semantic methods start from all its camera frames");
+  exp->add_option("--camera-preset", o.camera_preset,
+                  "Semantic methods: RGB-D camera preset (d435_320x240, d435_640x480, "
+                  "waffle_gazebo_320x180, waffle_gazebo_640x360)")
+      ->capture_default_str();
   exp->add_flag("!--no-plots", o.plots, "Write the tables only (no python3 needed)");
   exp->add_option("-o,--out", o.out, "Output directory");
 

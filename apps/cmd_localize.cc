@@ -297,7 +297,8 @@ void AddLocalizeCommands(CLI::App& app) {
                   "AMCL parameter YAML (ROS/nav2 names); an optional `semantic:` block holds the "
                   "semantic methods' parameters (localization/semantic_params.h)");
   loc->add_option("--camera-preset", o.camera_preset,
-                  "Semantic methods: RGB-D camera preset (d435_320x240 or d435_640x480)")
+                  "Semantic methods: RGB-D camera preset (d435_320x240, d435_640x480, "
+                  "waffle_gazebo_320x180, waffle_gazebo_640x360)")
       ->capture_default_str();
   loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")
       ->capture_default_str();

@@ -203,7 +203,10 @@ void AddMapCommands(CLI::App& app) {
                     "scan-matched (default for worlds) or ground-truth (default for logs)");
   build->add_option("--camera-hz", o.camera_hz, "Camera frames used per second")
       ->capture_default_str();
-  build->add_option("--camera", o.camera, "Camera preset: d435_320x240 or d435_640x480")
+  build
+      ->add_option("--camera", o.camera,
+                   "Camera preset: d435_320x240, d435_640x480, waffle_gazebo_320x180 or "
+                   "waffle_gazebo_640x360")
       ->capture_default_str();
   build->add_option("--resolution", o.resolution_m, "Grid cell size, m")->capture_default_str();
   build->add_option("-o,--output", o.out, "Output map directory")->required();

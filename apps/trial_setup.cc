@@ -1,6 +1,7 @@
 #include "apps/trial_setup.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "robot/astar_planner.h"
@@ -45,12 +46,27 @@ std::shared_ptr<const LandmarkMap> ReadLandmarks(const std::string& dir) {
 }  // namespace
 
 void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
+  camera_ = RgbdCameraParamsFor(sim_params_.robot);
+  try {
+    ApplyCameraPreset(options_.camera_preset, &camera_);
+  } catch (const InputError&) {
+    throw InputError("command line", 0, "--camera-preset",
+                     "unknown preset '" + options_.camera_preset + "'");
+  }
+  // The semantic measurement model's field of view and range follow a camera other than the
+  // D435 (whose rounded 0.48 rad and 4 m are the model's defaults); the parameter file's
+  // `semantic: measurement:` values, when it has them, still win.
+  const bool d435 = options_.camera_preset.rfind("d435_", 0) == 0;
   for (const std::string& m : methods) {
     CheckMethodAvailable(m, "command line", "--method");
     if (!IsSemanticMethod(m)) continue;
     // The method's defaults (semantic: the paper's Algorithm 2; semantic+: every switch),
     // then the `semantic:` block of the parameter file when there is one.
     SemanticParams p = m == "semantic+" ? SemanticPlusParams() : PaperSemanticParams();
+    if (!d435) {
+      p.measurement.fov_half_rad = std::atan(camera_.intrinsics.cx / camera_.intrinsics.fx);
+      p.measurement.max_range_m = camera_.max_depth_m;
+    }
     if (!options_.params.empty()) {
       const YamlField root = YamlField::LoadFile(options_.params);
       if (root.IsMap() && root.Has("semantic")) p = ParseSemanticParams(root["semantic"], p);
@@ -73,13 +89,6 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
   if (options_.motion == TrialMotion::kErrands) {
     config_space_ =
         std::make_shared<const OccupancyGrid>(ConfigurationSpace(world_, sim_params_.robot));
-  }
-  camera_ = RgbdCameraParamsFor(sim_params_.robot);
-  try {
-    camera_.intrinsics = CameraPreset(options_.camera_preset);
-  } catch (const InputError&) {
-    throw InputError("command line", 0, "--camera-preset",
-                     "unknown preset '" + options_.camera_preset + "'");
   }
 }
 

@@ -38,17 +38,41 @@ CameraIntrinsics D435Intrinsics(int width, int height) {
   return k;
 }
 
+CameraIntrinsics WaffleGazeboIntrinsics(int width, int height) {
+  constexpr double kHorizontalFovRad = 1.3439;
+  CameraIntrinsics k;
+  k.fx = 0.5 * width / std::tan(0.5 * kHorizontalFovRad);
+  k.fy = k.fx;
+  k.cx = 0.5 * width;
+  k.cy = 0.5 * height;
+  k.width = width;
+  k.height = height;
+  return k;
+}
+
 const std::vector<std::string>& CameraPresetNames() {
-  static const std::vector<std::string> names = {"d435_640x480", "d435_320x240"};
+  static const std::vector<std::string> names = {"d435_640x480", "d435_320x240",
+                                                 "waffle_gazebo_640x360", "waffle_gazebo_320x180"};
   return names;
 }
 
 CameraIntrinsics CameraPreset(const std::string& name) {
   if (name == "d435_640x480") return D435Intrinsics(640, 480);
   if (name == "d435_320x240") return D435Intrinsics(320, 240);
+  if (name == "waffle_gazebo_640x360") return WaffleGazeboIntrinsics(640, 360);
+  if (name == "waffle_gazebo_320x180") return WaffleGazeboIntrinsics(320, 180);
   std::string known;
   for (const std::string& n : CameraPresetNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("camera", 0, "preset", "unknown preset '" + name + "' (one of " + known + ")");
+}
+
+void ApplyCameraPreset(const std::string& name, RgbdCameraParams* params) {
+  params->intrinsics = CameraPreset(name);
+  const RgbdCameraParams d435;
+  const bool gazebo = name.rfind("waffle_gazebo_", 0) == 0;
+  params->min_depth_m = gazebo ? 0.4 : d435.min_depth_m;
+  params->max_depth_m = gazebo ? 5.0 : d435.max_depth_m;
+  params->depth_noise = gazebo ? false : d435.depth_noise;
 }
 
 RgbdCameraParams RgbdCameraParamsFor(const RobotDescription& robot) {
@@ -100,7 +124,7 @@ RgbdCameraParams ParseRgbdCameraParams(const YamlField& f, RgbdCameraParams d) {
       for (const std::string& n : CameraPresetNames()) names += (names.empty() ? "" : ", ") + n;
       preset->Fail("unknown preset '" + name + "' (one of " + names + ")");
     }
-    d.intrinsics = CameraPreset(name);
+    ApplyCameraPreset(name, &d);
   }
   CameraIntrinsics& k = d.intrinsics;
   k.width = static_cast<int>(f.GetInt("width", k.width));

@@ -34,9 +34,15 @@ class YamlField;
 // The D435's colour stream intrinsics scaled to width x height from its 640x480 calibration
 // (fx = fy = 615, the principal point at the image centre; rgbd_frame.h).
 CameraIntrinsics D435Intrinsics(int width, int height);
-// Named presets: "d435_640x480" (the default) and "d435_320x240" (half resolution, for speed).
+// The paper's robot as simulated in its experiments: the TurtleBot3 Waffle's Gazebo depth
+// sensor (ROBOTIS turtlebot3_description, turtlebot3_waffle.gazebo.xacro, "realsense_R200"):
+// horizontal_fov 1.3439 rad at 1920x1080, scaled to width x height (fx = fy = width / (2 tan
+// (1.3439 / 2)), the principal point at the image centre).
+CameraIntrinsics WaffleGazeboIntrinsics(int width, int height);
+// Named presets: "d435_640x480" (the default) and "d435_320x240" (half resolution, for speed);
+// "waffle_gazebo_640x360" and "waffle_gazebo_320x180", the paper's simulated sensor.
 const std::vector<std::string>& CameraPresetNames();
-// Throws InputError (field "preset") for an unknown name.
+// The preset's intrinsics. Throws InputError (field "preset") for an unknown name.
 CameraIntrinsics CameraPreset(const std::string& name);
 
 struct RgbdCameraParams {
@@ -58,6 +64,14 @@ struct RgbdCameraParams {
   SegmentationParams segmentation;
 };
 
+// Sets the preset's whole sensor model in `params`: intrinsics, depth range and depth noise.
+// d435_*: 0.3..4 m with the D435's noise (RgbdCameraParams' defaults). waffle_gazebo_*:
+// 0.4..5 m without noise, as the paper's Gazebo sensor gives it: the gazebo_ros_openni_kinect
+// plugin blanks depth below pointCloudCutoff (0.4 m in the Waffle's xacro) and beyond
+// pointCloudCutoffMax (its default, 5 m, the xacro sets none), and Gazebo applies no noise to
+// depth sensors. Mount, height, rate and segmentation are left as they are. Throws as
+// CameraPreset.
+void ApplyCameraPreset(const std::string& name, RgbdCameraParams* params);
 // The defaults above with the mount and height of `robot`.
 RgbdCameraParams RgbdCameraParamsFor(const RobotDescription& robot);
 // Throws InputError naming `source` and the field: image size outside 1..4096, non-positive

@@ -27,7 +27,7 @@ SemanticMapBuildResult BuildSemanticMap(const World& world, const SemanticMapBui
   sim.SetController(std::move(tour_owner));
 
   RgbdCameraParams cam = RgbdCameraParamsFor(sp.robot);
-  cam.intrinsics = CameraPreset(p.camera_preset);
+  ApplyCameraPreset(p.camera_preset, &cam);
   cam.rate_hz = p.camera_hz;
   RgbdCamera camera(world, cam);
   r.egl_platform = std::string(camera.EglPlatformName());

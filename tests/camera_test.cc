@@ -855,6 +855,44 @@ TEST(CameraParams, PresetsAndRobotMount) {
   EXPECT_NO_THROW(CheckRgbdCameraParams(p, "test"));
 }
 
+// The paper's Gazebo sensor: the Waffle xacro's horizontal_fov of 1.3439 rad at 16:9, depth
+// 0.4..5 m without noise; a D435 preset applied after it restores the D435's model.
+TEST(CameraParams, WaffleGazeboPresetIsThePapersSensor) {
+  for (const std::string name : {"waffle_gazebo_320x180", "waffle_gazebo_640x360"}) {
+    const CameraIntrinsics k = CameraPreset(name);
+    EXPECT_EQ(k.width * 9, k.height * 16) << name;
+    EXPECT_NEAR(2.0 * std::atan(k.cx / k.fx), 1.3439, 1e-12) << name;
+    EXPECT_DOUBLE_EQ(k.fx, k.fy);
+    EXPECT_DOUBLE_EQ(k.cy, 0.5 * k.height);
+  }
+  EXPECT_NEAR(CameraPreset("waffle_gazebo_320x180").fx, 201.15, 0.01);
+  RgbdCameraParams p;
+  p.rate_hz = 5.0;
+  ApplyCameraPreset("waffle_gazebo_320x180", &p);
+  EXPECT_EQ(p.intrinsics.width, 320);
+  EXPECT_EQ(p.min_depth_m, 0.4);
+  EXPECT_EQ(p.max_depth_m, 5.0);
+  EXPECT_FALSE(p.depth_noise);
+  EXPECT_EQ(p.rate_hz, 5.0);  // not the preset's
+  EXPECT_NO_THROW(CheckRgbdCameraParams(p, "test"));
+  ApplyCameraPreset("d435_640x480", &p);
+  EXPECT_DOUBLE_EQ(p.intrinsics.fx, 615.0);
+  EXPECT_EQ(p.min_depth_m, 0.3);
+  EXPECT_EQ(p.max_depth_m, 4.0);
+  EXPECT_TRUE(p.depth_noise);
+  EXPECT_THROW(ApplyCameraPreset("r200", &p), InputError);
+  // In a scenario's camera block the preset comes first and explicit keys override it.
+  const YamlField f = YamlField::LoadString(
+      "camera:\n  preset: waffle_gazebo_320x180\n"
+      "  max_depth_m: 8\n",
+      "w.yaml");
+  const RgbdCameraParams q = ParseRgbdCameraParams(f["camera"]);
+  EXPECT_EQ(q.intrinsics.height, 180);
+  EXPECT_EQ(q.min_depth_m, 0.4);
+  EXPECT_EQ(q.max_depth_m, 8.0);
+  EXPECT_FALSE(q.depth_noise);
+}
+
 TEST(CameraParams, YamlBlockParsesAndRejectsBadInput) {
   const YamlField ok = YamlField::LoadString(R"(camera:
   preset: d435_320x240

@@ -254,6 +254,22 @@ TEST(CliExperiment, MergedShardsEqualOneRun) {
   EXPECT_EQ(mixed_turn.exit_code, 2);
   EXPECT_NE(mixed_turn.err.find("another experiment"), std::string::npos) << mixed_turn.err;
   EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  // And one taken with another camera; an unknown preset is bad input.
+  const auto waffle = RunCli(
+      base + "--jobs 1 --shard 2/3 --camera-preset waffle_gazebo_320x180 -o " + d.File("c2"));
+  ASSERT_EQ(waffle.exit_code, 0) << waffle.err;
+  EXPECT_NE(testing::ReadFile(d.File("c2/experiment.json"))
+                .find("\"camera_preset\": \"waffle_gazebo_320x180\""),
+            std::string::npos);
+  const auto mixed_camera = RunCli("experiment merge " + d.File("s1") + " " + d.File("c2") + " " +
+                                   d.File("s3") + " --no-plots -o " + d.File("bad"));
+  EXPECT_EQ(mixed_camera.exit_code, 2);
+  EXPECT_NE(mixed_camera.err.find("another experiment"), std::string::npos) << mixed_camera.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  const auto kinect = RunCli(base + "--camera-preset kinect -o " + d.File("bad"));
+  EXPECT_EQ(kinect.exit_code, 2);
+  EXPECT_NE(kinect.err.find("--camera-preset"), std::string::npos) << kinect.err;
+  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
 }
 
 TEST(CliExperiment, WritesPlotsAndAnOfflineReport) {
