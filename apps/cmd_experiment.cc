@@ -20,6 +20,7 @@
 #include "apps/trial_setup.h"
 #include "localization/experiment_tables.h"
 #include "sim/experiment.h"
+#include "sim/rgbd_camera.h"
 #include "worlds/atomic_file.h"
 #include "worlds/input_error.h"
 #include "worlds/world_io.h"
@@ -317,8 +318,7 @@ void AddExperimentCommands(CLI::App& app) {
                 "Every trial begins with a full turn in place before the filter starts (the same "
                 "for every method); the semantic methods start from all its camera frames");
   exp->add_option("--camera-preset", o.camera_preset,
-                  "Semantic methods: RGB-D camera preset (d435_320x240, d435_640x480, "
-                  "waffle_gazebo_320x180, waffle_gazebo_640x360)")
+                  "Semantic methods: RGB-D camera preset (" + CameraPresetList() + ")")
       ->capture_default_str();
   exp->add_flag("!--no-plots", o.plots, "Write the tables only (no python3 needed)");
   exp->add_option("-o,--out", o.out, "Output directory");

@@ -16,6 +16,7 @@
 #include "robot/odometry_motion_model.h"
 #include "sim/experiment.h"
 #include "sim/localization_trial.h"
+#include "sim/rgbd_camera.h"
 #include "sim/trial_video.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
@@ -297,8 +298,7 @@ void AddLocalizeCommands(CLI::App& app) {
                   "AMCL parameter YAML (ROS/nav2 names); an optional `semantic:` block holds the "
                   "semantic methods' parameters (localization/semantic_params.h)");
   loc->add_option("--camera-preset", o.camera_preset,
-                  "Semantic methods: RGB-D camera preset (d435_320x240, d435_640x480, "
-                  "waffle_gazebo_320x180, waffle_gazebo_640x360)")
+                  "Semantic methods: RGB-D camera preset (" + CameraPresetList() + ")")
       ->capture_default_str();
   loc->add_option("--max-iterations", o.max_iterations, "Cap on filter updates")
       ->capture_default_str();

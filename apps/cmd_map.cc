@@ -16,6 +16,7 @@
 #include "render/semantic_map_render.h"
 #include "render/world_render.h"
 #include "robot/carmen_log.h"
+#include "sim/rgbd_camera.h"
 #include "sim/semantic_map_builder.h"
 #include "worlds/input_error.h"
 #include "worlds/map_io.h"
@@ -203,10 +204,7 @@ void AddMapCommands(CLI::App& app) {
                     "scan-matched (default for worlds) or ground-truth (default for logs)");
   build->add_option("--camera-hz", o.camera_hz, "Camera frames used per second")
       ->capture_default_str();
-  build
-      ->add_option("--camera", o.camera,
-                   "Camera preset: d435_320x240, d435_640x480, waffle_gazebo_320x180 or "
-                   "waffle_gazebo_640x360")
+  build->add_option("--camera", o.camera, "Camera preset: " + CameraPresetList())
       ->capture_default_str();
   build->add_option("--resolution", o.resolution_m, "Grid cell size, m")->capture_default_str();
   build->add_option("-o,--output", o.out, "Output map directory")->required();

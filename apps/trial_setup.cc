@@ -53,18 +53,21 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
     throw InputError("command line", 0, "--camera-preset",
                      "unknown preset '" + options_.camera_preset + "'");
   }
-  // The semantic measurement model's field of view and range follow a camera other than the
-  // D435 (whose rounded 0.48 rad and 4 m are the model's defaults); the parameter file's
-  // `semantic: measurement:` values, when it has them, still win.
-  const bool d435 = options_.camera_preset.rfind("d435_", 0) == 0;
+  // The semantic measurement model's field of view and range follow the camera when it differs
+  // from the one its defaults describe (the D435: atan(320 / 615) rounded to 0.48 rad, 4 m);
+  // the parameter file's `semantic: measurement:` values, when it has them, still win.
+  const SemanticMeasurementParams model_defaults;
+  const double fov_half_rad = std::atan(camera_.intrinsics.cx / camera_.intrinsics.fx);
+  const bool camera_of_defaults = std::abs(fov_half_rad - model_defaults.fov_half_rad) < 0.005 &&
+                                  camera_.max_depth_m == model_defaults.max_range_m;
   for (const std::string& m : methods) {
     CheckMethodAvailable(m, "command line", "--method");
     if (!IsSemanticMethod(m)) continue;
     // The method's defaults (semantic: the paper's Algorithm 2; semantic+: every switch),
     // then the `semantic:` block of the parameter file when there is one.
     SemanticParams p = m == "semantic+" ? SemanticPlusParams() : PaperSemanticParams();
-    if (!d435) {
-      p.measurement.fov_half_rad = std::atan(camera_.intrinsics.cx / camera_.intrinsics.fx);
+    if (!camera_of_defaults) {
+      p.measurement.fov_half_rad = fov_half_rad;
       p.measurement.max_range_m = camera_.max_depth_m;
     }
     if (!options_.params.empty()) {

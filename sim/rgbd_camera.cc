@@ -56,14 +56,19 @@ const std::vector<std::string>& CameraPresetNames() {
   return names;
 }
 
+std::string CameraPresetList() {
+  std::string list;
+  for (const std::string& n : CameraPresetNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 CameraIntrinsics CameraPreset(const std::string& name) {
   if (name == "d435_640x480") return D435Intrinsics(640, 480);
   if (name == "d435_320x240") return D435Intrinsics(320, 240);
   if (name == "waffle_gazebo_640x360") return WaffleGazeboIntrinsics(640, 360);
   if (name == "waffle_gazebo_320x180") return WaffleGazeboIntrinsics(320, 180);
-  std::string known;
-  for (const std::string& n : CameraPresetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("camera", 0, "preset", "unknown preset '" + name + "' (one of " + known + ")");
+  throw InputError("camera", 0, "preset",
+                   "unknown preset '" + name + "' (one of " + CameraPresetList() + ")");
 }
 
 void ApplyCameraPreset(const std::string& name, RgbdCameraParams* params) {
@@ -119,11 +124,7 @@ RgbdCameraParams ParseRgbdCameraParams(const YamlField& f, RgbdCameraParams d) {
     const std::string name = preset->AsString();
     bool known = false;
     for (const std::string& n : CameraPresetNames()) known = known || n == name;
-    if (!known) {
-      std::string names;
-      for (const std::string& n : CameraPresetNames()) names += (names.empty() ? "" : ", ") + n;
-      preset->Fail("unknown preset '" + name + "' (one of " + names + ")");
-    }
+    if (!known) preset->Fail("unknown preset '" + name + "' (one of " + CameraPresetList() + ")");
     ApplyCameraPreset(name, &d);
   }
   CameraIntrinsics& k = d.intrinsics;

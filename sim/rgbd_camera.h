@@ -42,6 +42,8 @@ CameraIntrinsics WaffleGazeboIntrinsics(int width, int height);
 // Named presets: "d435_640x480" (the default) and "d435_320x240" (half resolution, for speed);
 // "waffle_gazebo_640x360" and "waffle_gazebo_320x180", the paper's simulated sensor.
 const std::vector<std::string>& CameraPresetNames();
+// The names joined by ", " (for messages and --help).
+std::string CameraPresetList();
 // The preset's intrinsics. Throws InputError (field "preset") for an unknown name.
 CameraIntrinsics CameraPreset(const std::string& name);
 

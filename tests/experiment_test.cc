@@ -236,24 +236,25 @@ TEST(CliExperiment, MergedShardsEqualOneRun) {
   EXPECT_EQ(motion.exit_code, 2);
   EXPECT_NE(motion.err.find("--motion"), std::string::npos) << motion.err;
   EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  // Shards 1 and 3 of the plain run around a shard 2 of another experiment: merge refuses them
+  // (exit 2, no output).
+  const auto ExpectMergeRefused = [&](const std::string& other_shard) {
+    const auto r = RunCli("experiment merge " + d.File("s1") + " " + d.File(other_shard) + " " +
+                          d.File("s3") + " --no-plots -o " + d.File("bad"));
+    EXPECT_EQ(r.exit_code, 2) << other_shard;
+    EXPECT_NE(r.err.find("another experiment"), std::string::npos) << other_shard << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(d.File("bad"))) << other_shard;
+  };
   // A shard run with another motion belongs to another experiment.
   const auto errands = RunCli(base + "--jobs 1 --shard 2/3 --motion errands -o " + d.File("e2"));
   ASSERT_EQ(errands.exit_code, 0) << errands.err;
-  const auto mixed = RunCli("experiment merge " + d.File("s1") + " " + d.File("e2") + " " +
-                            d.File("s3") + " --no-plots -o " + d.File("bad"));
-  EXPECT_EQ(mixed.exit_code, 2);
-  EXPECT_NE(mixed.err.find("another experiment"), std::string::npos) << mixed.err;
-  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  ExpectMergeRefused("e2");
   // So does one whose trials began with a look-around; experiment.json records it.
   const auto turned = RunCli(base + "--jobs 1 --shard 2/3 --look-around -o " + d.File("l2"));
   ASSERT_EQ(turned.exit_code, 0) << turned.err;
   EXPECT_NE(testing::ReadFile(d.File("l2/experiment.json")).find("\"look_around\": true"),
             std::string::npos);
-  const auto mixed_turn = RunCli("experiment merge " + d.File("s1") + " " + d.File("l2") + " " +
-                                 d.File("s3") + " --no-plots -o " + d.File("bad"));
-  EXPECT_EQ(mixed_turn.exit_code, 2);
-  EXPECT_NE(mixed_turn.err.find("another experiment"), std::string::npos) << mixed_turn.err;
-  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  ExpectMergeRefused("l2");
   // And one taken with another camera; an unknown preset is bad input.
   const auto waffle = RunCli(
       base + "--jobs 1 --shard 2/3 --camera-preset waffle_gazebo_320x180 -o " + d.File("c2"));
@@ -261,11 +262,7 @@ TEST(CliExperiment, MergedShardsEqualOneRun) {
   EXPECT_NE(testing::ReadFile(d.File("c2/experiment.json"))
                 .find("\"camera_preset\": \"waffle_gazebo_320x180\""),
             std::string::npos);
-  const auto mixed_camera = RunCli("experiment merge " + d.File("s1") + " " + d.File("c2") + " " +
-                                   d.File("s3") + " --no-plots -o " + d.File("bad"));
-  EXPECT_EQ(mixed_camera.exit_code, 2);
-  EXPECT_NE(mixed_camera.err.find("another experiment"), std::string::npos) << mixed_camera.err;
-  EXPECT_FALSE(std::filesystem::exists(d.File("bad")));
+  ExpectMergeRefused("c2");
   const auto kinect = RunCli(base + "--camera-preset kinect -o " + d.File("bad"));
   EXPECT_EQ(kinect.exit_code, 2);
   EXPECT_NE(kinect.err.find("--camera-preset"), std::string::npos) << kinect.err;
