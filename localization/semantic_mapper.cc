@@ -51,6 +51,11 @@ Vec2 SemanticMapper::CellCentre(int64_t key) const {
           (static_cast<double>(y) + 0.5) * params_.cell_m};
 }
 
+double SemanticMapper::ExtentGate(ObjectClass cls) const {
+  const Vec2 size = FurnitureSize(cls);
+  return 0.5 * size.Norm() + params_.association_extent_margin_m;
+}
+
 ObjectClass SemanticMapper::Candidate::Label() const {
   return static_cast<ObjectClass>(std::max_element(votes.begin(), votes.end()) - votes.begin());
 }
@@ -71,13 +76,16 @@ void SemanticMapper::Integrate(const std::vector<SemanticObservation>& observati
     centroid = centroid * (1.0 / static_cast<double>(o.points_base.size()));
     // The candidate this observation overlaps most: same class first, then any class.
     int best_same = -1, best_other = -1;
-    double overlap_same = 0, overlap_other = 0, nearest_same = params_.association_gate_m;
+    const double own_extent_m = ExtentGate(o.cls);
+    double overlap_same = 0, overlap_other = 0;
+    double nearest_same = std::min(params_.association_gate_m, own_extent_m);
     int nearest_same_index = -1;
     for (size_t ci = 0; ci < candidates_.size(); ++ci) {
       const Candidate& c = candidates_[ci];
       const Vec2 cc = c.Centroid();
       const double d = (cc - centroid).Norm();
-      if (d > 3.0) continue;  // no furniture is 6 m across
+      // One object's observations and candidate lie within its class's extent of each other.
+      if (d > std::max(own_extent_m, ExtentGate(c.Label()))) continue;
       int shared = 0;
       for (int64_t k : cells) shared += c.cells.count(k) ? 1 : 0;
       const double overlap = static_cast<double>(shared) / static_cast<double>(cells.size());

@@ -26,7 +26,15 @@ struct SemanticMapperParams {
   double cell_m = 0.05;             // point binning (the grid map's resolution)
   double association_gate_m = 0.6;  // centroid distance when cells do not overlap
   double min_overlap = 0.2;         // fraction of an observation's cells on a candidate
-  double confusion_overlap = 0.5;   // cross-class overlap that counts as a label confusion
+  // ... and whatever the overlap, never farther (centroid to centroid) than half the class's
+  // standard footprint diagonal (FurnitureSize) plus this margin: a candidate that grew
+  // over a table and its first chair must not capture the chair across the table (with the
+  // Waffle camera the identical-rooms world's two chairs 1.4 m apart merged at overlap 0.2
+  // alone). A chair's gate is 0.72 m. Chosen on the 100-room hotel (ground-truth poses,
+  // Waffle camera; recall / precision): no gate 0.940 / 0.935, margin 0.2 0.951 / 0.928,
+  // 0.3 0.951 / 0.930, 0.4 and 0.5 0.953 / 0.937, 0.6 0.947 / 0.937.
+  double association_extent_margin_m = 0.4;
+  double confusion_overlap = 0.5;  // cross-class overlap that counts as a label confusion
   // Frames; fewer is pruned as a false positive. Chosen: 3 kept 13 of the 40-room hotel's 30
   // spurious landmarks (ground-truth poses; precision 0.866 against 0.919, recall 0.965 both).
   int min_observations = 5;
@@ -94,6 +102,8 @@ class SemanticMapper {
 
   int64_t Key(const Vec2& p) const;
   Vec2 CellCentre(int64_t key) const;
+  // The farthest an observation of cls may lie from the candidate it joins.
+  double ExtentGate(ObjectClass cls) const;
 
   SemanticMapperParams params_;
   std::vector<Candidate> candidates_;

@@ -1,6 +1,6 @@
 // Behaviour of the semantic mapper against known geometry (issue 4): label votes under class
 // confusion, completion of one-sided views to the class's standard footprint, pruning of
-// false positives and of slivers, fragments of one object.
+// false positives and of slivers, fragments of one object, neighbours kept apart.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -169,6 +169,55 @@ TEST(SemanticMapperAccuracy, FragmentsOfOneObjectLeaveOneLandmark) {
   const LandmarkMap map = mapper.Build();
   ASSERT_EQ(map.Size(), 1u);
   EXPECT_LT((map.All()[0].centroid - FootprintCentre(bed)).Norm(), 0.15);
+}
+
+// Mask bleed: points spread uniformly over an axis-aligned map rectangle, in the base frame.
+void AddBleed(SemanticObservation* o, const Pose2& robot, Vec2 lo, Vec2 hi, int n, Rng& rng) {
+  const Pose2 inv{0, 0, -robot.yaw_rad};
+  for (int i = 0; i < n; ++i) {
+    const Vec2 m{rng.Uniform(lo.x, hi.x), rng.Uniform(lo.y, hi.y)};
+    o->points_base.push_back(inv.Transform(m - robot.Position()));
+  }
+}
+
+TEST(SemanticMapperAccuracy, ChairsAcrossATableStayTwoLandmarks) {
+  // Two chairs facing each other across a table, 1.4 m apart (centre to centre), seen from
+  // the side. Each chair's mask bleeds over the table top towards the other, so the two
+  // chairs' cells overlap on the table (the second chair's bleed lies on the first
+  // candidate's cells). Overlap alone would merge them into one chair between the two; the
+  // centroid gate (half a chair's diagonal plus 0.4 m, 0.72 m) keeps them apart. The bleed that
+  // stays pulls each landmark up to 0.25 m towards the table.
+  const WorldObject chair_a = MakeFurniture(ObjectClass::kChair, {2.0, 1.0, M_PI / 2});
+  const WorldObject chair_b = MakeFurniture(ObjectClass::kChair, {2.0, 2.4, -M_PI / 2});
+  auto tour = [&](const SemanticMapperParams& params) {
+    SemanticMapper mapper(params);
+    Rng rng(23);
+    for (int k = 0; k < 24; ++k) {
+      const Pose2 robot{4.2, 1.2 + 0.04 * k, M_PI};
+      SemanticObservation a = FacesSeenFrom(chair_a, robot, rng, ObjectClass::kChair);
+      AddBleed(&a, robot, {1.8, 1.25}, {2.2, 1.25 + rng.Uniform(0.2, 0.8)}, 60, rng);
+      std::vector<SemanticObservation> frame{a};
+      if (k >= 8) {  // the second chair comes into view
+        SemanticObservation b = FacesSeenFrom(chair_b, robot, rng, ObjectClass::kChair);
+        AddBleed(&b, robot, {1.8, 2.15 - rng.Uniform(0.2, 0.8)}, {2.2, 2.15}, 60, rng);
+        frame.push_back(b);
+      }
+      mapper.Integrate(frame, robot);
+    }
+    return mapper.Build();
+  };
+  const LandmarkMap map = tour(SemanticMapperParams{});
+  ASSERT_EQ(map.Size(), 2u);
+  const Vec2 ca = FootprintCentre(chair_a), cb = FootprintCentre(chair_b);
+  const Vec2 l0 = map.All()[0].centroid, l1 = map.All()[1].centroid;
+  const bool order = (l0 - ca).Norm() < (l1 - ca).Norm();
+  EXPECT_LT(((order ? l0 : l1) - ca).Norm(), 0.35);
+  EXPECT_LT(((order ? l1 : l0) - cb).Norm(), 0.35);
+
+  // The same frames without the gate: one candidate swallows both chairs.
+  SemanticMapperParams no_gate;
+  no_gate.association_extent_margin_m = 10.0;
+  EXPECT_EQ(tour(no_gate).Size(), 1u);
 }
 
 TEST(FootprintFit, OrientationOfARotatedFaceAndItsSideAssignment) {
