@@ -64,7 +64,11 @@ Placement BestPlacement(const std::vector<Vec2>& uv, const std::vector<double>& 
   Vec2 best_centre;
   for (int i = 0; i + na <= nu; ++i) {
     for (int j = 0; j + nb <= nv; ++j) {
-      if (covered(i, j) < p.plateau_fraction * best) continue;
+      // An open object (no view given) is seen through, and every kept cell is its own: only
+      // the placements covering them all (a plateau when the evidence is shorter than the
+      // grown footprint).
+      const double plateau = view_norm > 0.0 ? p.plateau_fraction : 1.0 - 1e-9;
+      if (covered(i, j) < plateau * best) continue;
       const Vec2 c{u0 + (i + 0.5 * na) * cell, v0 + (j + 0.5 * nb) * cell};
       sum = sum + c;
       ++count;
@@ -185,6 +189,14 @@ FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, doub
     if (values.empty()) return fallback;
     const double lo = Quantile(values, p.edge_quantile) - 0.5 * p.cell_m;
     const double hi = Quantile(values, 1.0 - p.edge_quantile) + 0.5 * p.cell_m;
+    if (view_norm == 0.0) {  // an open object: centred on the evidence's full extent
+      double min_x = 1e300, max_x = -1e300;
+      for (const auto& e : values) {
+        min_x = std::min(min_x, e.first);
+        max_x = std::max(max_x, e.first);
+      }
+      return 0.5 * (min_x + max_x);
+    }
     if (std::abs(view_c) < p.min_view) return 0.5 * (lo + hi);  // seen from both ends
     // Seen across the whole side: centred on the evidence.
     const double span =

@@ -238,5 +238,29 @@ TEST(FootprintFit, OrientationOfARotatedFaceAndItsSideAssignment) {
   EXPECT_LT((fit.centre - Vec2{5.0, 1.0}).Norm(), 0.05);
 }
 
+TEST(FootprintFit, OpenObjectSeenFromAroundSpansAllItsCells) {
+  // A table (1.2 x 0.8, centred at x = 2.4) seen through: the underside of its top from the
+  // near end to 0.75 m along it, hit in every frame, and beyond that only its far legs (a few
+  // cells, under 2 % of the weight), as the Waffle camera saw the paper world's table. The
+  // footprint spans all of it: centred at 2.4. Cut at a weighted quantile, the thin far end
+  // was dropped and the table centred on its dense part, 0.2-0.3 m short.
+  std::vector<WeightedCell> cells;
+  for (int i = 0; i < 15; ++i) {
+    for (int j = 0; j < 16; ++j) {
+      cells.push_back({{1.825 + 0.05 * i, 2.625 + 0.05 * j}, 30.0 - 1.5 * i});
+    }
+  }
+  for (const double y : {2.675, 2.725, 3.275, 3.325}) {
+    cells.push_back({{2.925, y}, 10.0});
+    cells.push_back({{2.975, y}, 10.0});
+  }
+  FootprintFitParams p;
+  const FootprintFit fit = FitStandardFootprint(cells, {1.2, 0.8}, Vec2{}, p);
+  ASSERT_TRUE(fit.ok);
+  EXPECT_NEAR(fit.centre.x, 2.4, 0.03);
+  EXPECT_NEAR(fit.centre.y, 3.0, 0.03);
+  EXPECT_NEAR(std::abs(std::cos(fit.yaw_rad)), 1.0, 0.01);
+}
+
 }  // namespace
 }  // namespace semloc
