@@ -23,7 +23,7 @@ struct Placement {
 };
 
 Placement BestPlacement(const std::vector<Vec2>& uv, const std::vector<double>& w, double extent_u,
-                        double extent_v, const Vec2& view_uv, double view_norm,
+                        double extent_v, const Vec2& view_uv, double view_norm, bool see_through,
                         const FootprintFitParams& p) {
   AxisRange ru, rv;
   for (const Vec2& q : uv) {
@@ -64,10 +64,10 @@ Placement BestPlacement(const std::vector<Vec2>& uv, const std::vector<double>& 
   Vec2 best_centre;
   for (int i = 0; i + na <= nu; ++i) {
     for (int j = 0; j + nb <= nv; ++j) {
-      // An open object (no view given) is seen through, and every kept cell is its own: only
-      // the placements covering them all (a plateau when the evidence is shorter than the
-      // grown footprint).
-      const double plateau = view_norm > 0.0 ? p.plateau_fraction : 1.0 - 1e-9;
+      // An object seen through from around: every kept cell is its own, so only the
+      // placements covering them all (a plateau when the evidence is shorter than the grown
+      // footprint).
+      const double plateau = see_through ? 1.0 - 1e-9 : p.plateau_fraction;
       if (covered(i, j) < plateau * best) continue;
       const Vec2 c{u0 + (i + 0.5 * na) * cell, v0 + (j + 0.5 * nb) * cell};
       sum = sum + c;
@@ -135,7 +135,8 @@ double SharpestOrientation(const std::vector<WeightedCell>& cells, double bin_m,
 namespace {
 
 FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, double small,
-                        const Vec2& view, double theta, const FootprintFitParams& p) {
+                        const Vec2& view, double theta, bool see_through,
+                        const FootprintFitParams& p) {
   FootprintFit fit;
   const Vec2 u{std::cos(theta), std::sin(theta)}, v{-std::sin(theta), std::cos(theta)};
   std::vector<Vec2> uv;
@@ -153,8 +154,10 @@ FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, doub
   const Vec2 view_uv{view.Dot(u), view.Dot(v)};
   const double view_norm = view.Norm();
   const double m2 = 2.0 * p.margin_m;
-  const Placement long_u = BestPlacement(uv, w, big + m2, small + m2, view_uv, view_norm, p);
-  const Placement long_v = BestPlacement(uv, w, small + m2, big + m2, view_uv, view_norm, p);
+  const Placement long_u =
+      BestPlacement(uv, w, big + m2, small + m2, view_uv, view_norm, see_through, p);
+  const Placement long_v =
+      BestPlacement(uv, w, small + m2, big + m2, view_uv, view_norm, see_through, p);
   bool use_u = long_u.coverage >= long_v.coverage;
   const double best = std::max(long_u.coverage, long_v.coverage);
   if (std::abs(long_u.coverage - long_v.coverage) <= p.assignment_tie * best) {
@@ -189,7 +192,7 @@ FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, doub
     if (values.empty()) return fallback;
     const double lo = Quantile(values, p.edge_quantile) - 0.5 * p.cell_m;
     const double hi = Quantile(values, 1.0 - p.edge_quantile) + 0.5 * p.cell_m;
-    if (view_norm == 0.0) {  // an open object: centred on the evidence's full extent
+    if (see_through) {  // centred on the evidence's full extent
       double min_x = 1e300, max_x = -1e300;
       for (const auto& e : values) {
         min_x = std::min(min_x, e.first);
@@ -240,14 +243,15 @@ FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, doub
 }  // namespace
 
 FootprintFit FitStandardFootprint(const std::vector<WeightedCell>& cells, const Vec2& standard,
-                                  const Vec2& view, const FootprintFitParams& p) {
+                                  const Vec2& view, const FootprintFitParams& p, bool see_through) {
   const double big = std::max(standard.x, standard.y), small = std::min(standard.x, standard.y);
   if (cells.empty() || small <= 0.0) return {};
   // Two candidate orientations: the sharpest projections (faces: robust to scattered bleed)
   // and the minimum-area rectangle (filled areas, such as a table's underside, whose cells
   // on the axis-aligned lattice would make any object look axis-aligned to the first).
-  const FootprintFit sharp = FitAtAngle(cells, big, small, view,
-                                        SharpestOrientation(cells, p.cell_m, p.angle_step_rad), p);
+  const FootprintFit sharp =
+      FitAtAngle(cells, big, small, view, SharpestOrientation(cells, p.cell_m, p.angle_step_rad),
+                 see_through, p);
   if (cells.size() < 3) return sharp;
   std::vector<cv::Point2f> pts;
   for (const WeightedCell& q : cells) {
@@ -255,7 +259,7 @@ FootprintFit FitStandardFootprint(const std::vector<WeightedCell>& cells, const 
   }
   const double rect_angle =
       std::fmod(cv::minAreaRect(pts).angle * M_PI / 180.0 + 2.0 * M_PI, 0.5 * M_PI);
-  const FootprintFit rect = FitAtAngle(cells, big, small, view, rect_angle, p);
+  const FootprintFit rect = FitAtAngle(cells, big, small, view, rect_angle, see_through, p);
   return rect.coverage > sharp.coverage + p.orientation_switch ? rect : sharp;
 }
 

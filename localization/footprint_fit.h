@@ -16,10 +16,10 @@
 //      is resolved towards the unobserved side: the footprint extends away from the viewpoints
 //      (away from the camera rays, which end on the object's near faces). When the mean view
 //      direction is too weak to tell (seen from around), the plateau's middle is taken.
-// An open object (legs and a top: a table, a chair) is passed with no view (a zero vector):
-// the camera sees through it from every side, so every kept cell is the object's, however
-// rarely hit (a table's far legs behind its chairs). Its placement must cover all the cells,
-// and the footprint is centred on their full extent rather than on weighted quantiles.
+// see_through: an object open on every side (legs and a top: a table). The camera sees
+// through it from wherever it stands, so every kept cell is the object's, however rarely hit (a
+// table's far legs behind its chairs): the placement must cover all the cells, and the
+// footprint is centred on their full extent rather than on weighted quantiles.
 // A fit that covers less than min_coverage of the weight does not explain the evidence (not a
 // standard object, or two objects): the caller keeps the observed footprint then.
 #pragma once
@@ -83,9 +83,10 @@ struct FootprintFit {
 };
 
 // standard: the class's footprint size (any order); view: the mean of the unit vectors from
-// the object to the robot over the observations; zero for an open object (see above).
+// the object to the robot over the observations (zero: not used).
 FootprintFit FitStandardFootprint(const std::vector<WeightedCell>& cells, const Vec2& standard,
-                                  const Vec2& view, const FootprintFitParams& params);
+                                  const Vec2& view, const FootprintFitParams& p,
+                                  bool see_through = false);
 
 // The orientation in [0, pi/2) at which the weighted points' projections are sharpest.
 double SharpestOrientation(const std::vector<WeightedCell>& cells, double bin_m, double step_rad);

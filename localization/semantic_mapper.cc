@@ -19,6 +19,11 @@ bool SolidToTheFloor(ObjectClass cls) {
          cls == ObjectClass::kWardrobe || cls == ObjectClass::kSofa || cls == ObjectClass::kTv;
 }
 
+// Open on every side (four legs and a top): the camera sees through it from wherever it
+// stands, so every cell its observations hit often enough is the object's. A chair has a
+// back and a desk side panels: a camera on one side sees their near parts only.
+bool SeenThrough(ObjectClass cls) { return cls == ObjectClass::kTable; }
+
 // The area shared by two landmarks' footprint rectangles.
 double FootprintOverlap(const Landmark& a, const Landmark& b) {
   auto rect = [](const Landmark& l) {
@@ -184,7 +189,8 @@ LandmarkMap SemanticMapper::Build() const {
       // evidence shorter than the footprint is centred on.
       const Vec2 view =
           SolidToTheFloor(l.cls) ? c.view_sum * (1.0 / static_cast<double>(c.views)) : Vec2{};
-      const FootprintFit fit = FitStandardFootprint(weighted, FurnitureSize(l.cls), view, fp);
+      const FootprintFit fit =
+          FitStandardFootprint(weighted, FurnitureSize(l.cls), view, fp, SeenThrough(l.cls));
       if (fit.ok) {
         l.centroid = fit.centre;
         yaw = fit.yaw_rad;

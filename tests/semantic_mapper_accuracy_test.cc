@@ -255,11 +255,16 @@ TEST(FootprintFit, OpenObjectSeenFromAroundSpansAllItsCells) {
     cells.push_back({{2.975, y}, 10.0});
   }
   FootprintFitParams p;
-  const FootprintFit fit = FitStandardFootprint(cells, {1.2, 0.8}, Vec2{}, p);
+  const FootprintFit fit = FitStandardFootprint(cells, {1.2, 0.8}, Vec2{}, p, true);
   ASSERT_TRUE(fit.ok);
   EXPECT_NEAR(fit.centre.x, 2.4, 0.03);
   EXPECT_NEAR(fit.centre.y, 3.0, 0.03);
   EXPECT_NEAR(std::abs(std::cos(fit.yaw_rad)), 1.0, 0.01);
+  // Fitted as an object that hides its far part (a desk behind its side panels), the thin far
+  // end is cut and the footprint slides onto the dense part.
+  const FootprintFit hidden = FitStandardFootprint(cells, {1.2, 0.8}, Vec2{}, p, false);
+  ASSERT_TRUE(hidden.ok);
+  EXPECT_LT(hidden.centre.x, 2.3);
 }
 
 }  // namespace
