@@ -62,12 +62,11 @@ Placement BestPlacement(const std::vector<Vec2>& uv, const std::vector<double>& 
   int count = 0;
   double best_score = 1e300;
   Vec2 best_centre;
+  // An object seen through: every kept cell is its own, so only the placements covering them
+  // all (a plateau when the evidence is shorter than the grown footprint).
+  const double plateau = see_through ? 1.0 - 1e-9 : p.plateau_fraction;
   for (int i = 0; i + na <= nu; ++i) {
     for (int j = 0; j + nb <= nv; ++j) {
-      // An object seen through from around: every kept cell is its own, so only the
-      // placements covering them all (a plateau when the evidence is shorter than the grown
-      // footprint).
-      const double plateau = see_through ? 1.0 - 1e-9 : p.plateau_fraction;
       if (covered(i, j) < plateau * best) continue;
       const Vec2 c{u0 + (i + 0.5 * na) * cell, v0 + (j + 0.5 * nb) * cell};
       sum = sum + c;
@@ -190,16 +189,13 @@ FootprintFit FitAtAngle(const std::vector<WeightedCell>& cells, double big, doub
   auto place = [&](std::vector<std::pair<double, double>>& values, double extent, double view_c,
                    double fallback) {
     if (values.empty()) return fallback;
+    if (see_through) {  // centred on the evidence's full extent
+      AxisRange r;
+      for (const auto& e : values) r.Extend(e.first);
+      return 0.5 * (r.lo + r.hi);
+    }
     const double lo = Quantile(values, p.edge_quantile) - 0.5 * p.cell_m;
     const double hi = Quantile(values, 1.0 - p.edge_quantile) + 0.5 * p.cell_m;
-    if (see_through) {  // centred on the evidence's full extent
-      double min_x = 1e300, max_x = -1e300;
-      for (const auto& e : values) {
-        min_x = std::min(min_x, e.first);
-        max_x = std::max(max_x, e.first);
-      }
-      return 0.5 * (min_x + max_x);
-    }
     if (std::abs(view_c) < p.min_view) return 0.5 * (lo + hi);  // seen from both ends
     // Seen across the whole side: centred on the evidence.
     const double span =

@@ -82,8 +82,7 @@ void SemanticMapper::Integrate(const std::vector<SemanticObservation>& observati
     // The candidate this observation overlaps most: same class first, then any class.
     int best_same = -1, best_other = -1;
     const double own_extent_m = ExtentGate(o.cls);
-    double overlap_same = 0, overlap_other = 0;
-    double nearest_same = std::min(params_.association_gate_m, own_extent_m);
+    double overlap_same = 0, overlap_other = 0, nearest_same = params_.association_gate_m;
     int nearest_same_index = -1;
     for (size_t ci = 0; ci < candidates_.size(); ++ci) {
       const Candidate& c = candidates_[ci];
