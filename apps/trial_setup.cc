@@ -59,7 +59,8 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
   const SemanticMeasurementParams model_defaults;
   const double fov_half_rad = std::atan(camera_.intrinsics.cx / camera_.intrinsics.fx);
   const bool camera_of_defaults = std::abs(fov_half_rad - model_defaults.fov_half_rad) < 0.005 &&
-                                  camera_.max_depth_m == model_defaults.max_range_m;
+                                  camera_.max_depth_m == model_defaults.max_range_m &&
+                                  camera_.min_depth_m == model_defaults.min_range_m;
   for (const std::string& m : methods) {
     CheckMethodAvailable(m, "command line", "--method");
     if (!IsSemanticMethod(m)) continue;
@@ -69,6 +70,7 @@ void TrialSetup::PrepareMethods(const std::vector<std::string>& methods) {
     if (!camera_of_defaults) {
       p.measurement.fov_half_rad = fov_half_rad;
       p.measurement.max_range_m = camera_.max_depth_m;
+      p.measurement.min_range_m = camera_.min_depth_m;
     }
     if (!options_.params.empty()) {
       const YamlField root = YamlField::LoadFile(options_.params);

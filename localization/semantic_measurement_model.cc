@@ -27,29 +27,62 @@ int ClipHalfPlane(const Vec2* p, int n, double a, double b, Vec2* out) {
   return m;
 }
 
+// Distance from the origin to the convex polygon p[0..n) (0 when the origin is inside).
+double DistanceFromOrigin(const Vec2* p, int n) {
+  double best = INFINITY;
+  bool inside = true;
+  const double orientation = SignedArea(std::span<const Vec2>(p, static_cast<size_t>(n)));
+  for (int i = 0; i < n; ++i) {
+    const Vec2& a = p[i];
+    const Vec2& b = p[(i + 1) % n];
+    const Vec2 e = b - a;
+    // The origin is left of every edge of a counter-clockwise polygon when inside.
+    if ((e.x * -a.y - e.y * -a.x) * orientation < 0.0) inside = false;
+    const double len2 = e.x * e.x + e.y * e.y;
+    const double t = len2 > 0.0 ? std::clamp(-(a.x * e.x + a.y * e.y) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + e * t).Norm());
+  }
+  return inside ? 0.0 : best;
+}
+
 }  // namespace
 
-Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw,
-                                               double sin_yaw) const {
+SemanticMeasurementModel::VisiblePart SemanticMeasurementModel::Visible(const Landmark& l,
+                                                                        const Pose2& x,
+                                                                        double cos_yaw,
+                                                                        double sin_yaw) const {
   const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
   const Vec2 c{cos_yaw * dx + sin_yaw * dy, -sin_yaw * dx + cos_yaw * dy};
   const double hl = 0.5 * l.length_m, hw = 0.5 * l.width_m;
+  const double yaw = l.yaw_rad - x.yaw_rad;
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  // The whole footprint: its centroid, and its distance from the camera (the camera in the
+  // footprint's own axes: how far outside the rectangle it stands along each).
+  const double px = -(cy * c.x + sy * c.y), py = -(-sy * c.x + cy * c.y);
+  const VisiblePart whole{
+      c, std::hypot(std::max(std::abs(px) - hl, 0.0), std::max(std::abs(py) - hw, 0.0))};
   const double radius = std::hypot(hl, hw), d = c.Norm();
   const double f = params_.fov_half_rad, depth = params_.max_range_m;
-  if (d <= radius || radius <= 0.0) return c;
-  const double b = std::abs(std::atan2(c.y, c.x)), spread = std::asin(radius / d);
-  if (b - spread >= f || c.x - radius >= depth) return c;  // wholly out of view
-  // Cut by an edge of the field of view, or by the maximum depth (a depth camera measures
-  // depth along its axis: x here), beyond which it returns no points.
-  const bool cut_by_edge = b + spread > f;
+  const double min_depth = params_.min_range_m;
+  if (radius <= 0.0) return whole;
+  // Within the footprint's circumscribed circle (close to a large object, or over it) the
+  // angular test below does not hold: clip in any case. The footprint's centroid can then
+  // lie far off the camera's axis (a sofa seen from 0.2 m in front of one of its ends).
+  const bool near = d <= radius;
+  const double b = std::abs(std::atan2(c.y, c.x));
+  const double spread = near ? M_PI : std::asin(radius / d);
+  if (b - spread >= f || c.x - radius >= depth) return whole;  // wholly out of view
+  // Cut by an edge of the field of view, or by the depth range (a depth camera measures
+  // depth along its axis: x here), outside which it returns no points.
+  const bool cut_by_edge = near || b + spread > f;
   const bool cut_by_depth = c.x + radius > depth;
-  if (!cut_by_edge && !cut_by_depth) return c;
-  // The centroid of the part of the footprint inside.
-  const double yaw = l.yaw_rad - x.yaw_rad;
-  const Vec2 u{std::cos(yaw), std::sin(yaw)}, v{-u.y, u.x};
+  const bool cut_by_min_depth = min_depth > 0.0 && c.x - radius < min_depth;
+  if (!cut_by_edge && !cut_by_depth && !cut_by_min_depth) return whole;
+  // The part of the footprint inside.
+  const Vec2 u{cy, sy}, v{-u.y, u.x};
   Vec2 poly[4] = {c + u * hl + v * hw, c - u * hl + v * hw, c - u * hl - v * hw,
                   c + u * hl - v * hw};
-  Vec2 tmp[8], clipped[8];
+  Vec2 tmp[10], clipped[10];
   int n = 4;
   std::copy(poly, poly + 4, clipped);
   if (cut_by_edge) {
@@ -57,16 +90,26 @@ Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x
     n = ClipHalfPlane(clipped, n, -sf, cf, tmp);   // bearing <= +f
     n = ClipHalfPlane(tmp, n, -sf, -cf, clipped);  // bearing >= -f
   }
+  // x <= depth and x >= min_depth: shift the line to the origin, clip, shift back.
   if (cut_by_depth && n >= 3) {
-    // x <= depth: shift the line to the origin, clip, shift back.
     for (int i = 0; i < n; ++i) clipped[i].x -= depth;
     n = ClipHalfPlane(clipped, n, 1.0, 0.0, tmp);
     for (int i = 0; i < n; ++i) clipped[i] = {tmp[i].x + depth, tmp[i].y};
   }
+  if (cut_by_min_depth && n >= 3) {
+    for (int i = 0; i < n; ++i) clipped[i].x -= min_depth;
+    n = ClipHalfPlane(clipped, n, -1.0, 0.0, tmp);
+    for (int i = 0; i < n; ++i) clipped[i] = {tmp[i].x + min_depth, tmp[i].y};
+  }
   // A sliver (under 0.5 mm^2) is as good as out of view.
   const std::span<const Vec2> inside(clipped, static_cast<size_t>(n));
-  if (n < 3 || std::abs(SignedArea(inside)) < 5e-7) return c;
-  return PolygonCentroid(inside);
+  if (n < 3 || std::abs(SignedArea(inside)) < 5e-7) return whole;
+  return {PolygonCentroid(inside), DistanceFromOrigin(clipped, n)};
+}
+
+Vec2 SemanticMeasurementModel::VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw,
+                                               double sin_yaw) const {
+  return Visible(l, x, cos_yaw, sin_yaw).centroid;
 }
 
 SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const LandmarkMap> landmarks,
@@ -83,6 +126,10 @@ SemanticMeasurementModel::SemanticMeasurementModel(std::shared_ptr<const Landmar
 
 double SemanticMeasurementModel::ExpectedRange(const Landmark& l, double d) const {
   return d - params_.range_offset_fraction * std::min(l.length_m, l.width_m);
+}
+
+double SemanticMeasurementModel::ExpectedRange(const VisiblePart& v) const {
+  return v.nearest_m + params_.visible_depth_fraction * (v.centroid.Norm() - v.nearest_m);
 }
 
 bool SemanticMeasurementModel::LineOfSightFree(const Vec2& from, const Landmark& l) const {
@@ -112,9 +159,11 @@ double SemanticMeasurementModel::DetectionLogRatio(const SemanticObservation& z,
   for (const Landmark& l : container) {
     double q = 0.0;
     if (use_bearing) {
-      const Vec2 b = VisibleCentroid(l, view, cos_view, sin_view);
-      const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
-      const double db = NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(b.y, b.x)) / sb;
+      const VisiblePart v = Visible(l, view, cos_view, sin_view);
+      const double dr = (z.range_m - ExpectedRange(v)) / sr;
+      const double db =
+          NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(v.centroid.y, v.centroid.x)) /
+          sb;
       q = dr * dr + db * db;
     } else {
       const double dx = l.centroid.x - x.x, dy = l.centroid.y - x.y;
@@ -176,9 +225,11 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
       const Landmark& l = all_[static_cast<size_t>(i)];
       if (l.cls != z.cls) continue;
       // The landmark as the camera sees it, in the camera axis' frame.
-      const Vec2 b = VisibleCentroid(l, view, cos_view, sin_view);
-      const double dr = (z.range_m - ExpectedRange(l, b.Norm())) / sr;
-      const double db = NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(b.y, b.x)) / sb;
+      const VisiblePart v = Visible(l, view, cos_view, sin_view);
+      const double dr = (z.range_m - ExpectedRange(v)) / sr;
+      const double db =
+          NormalizeAngle(z.bearing_rad - z.view_yaw_rad - std::atan2(v.centroid.y, v.centroid.x)) /
+          sb;
       best_q = std::min(best_q, dr * dr + db * db);
     }
     if (std::isfinite(best_q)) {
@@ -194,9 +245,9 @@ double SemanticMeasurementModel::FrameLogLikelihood(std::span<const SemanticObse
       if (d > params_.miss_range_m) continue;
       const double bx = cos_yaw * dx + sin_yaw * dy, by = -sin_yaw * dx + cos_yaw * dy;
       if (std::abs(std::atan2(by, bx)) > params_.fov_half_rad) continue;
-      const Vec2 seen = VisibleCentroid(l, x, cos_yaw, sin_yaw);
-      const double bearing = std::atan2(seen.y, seen.x);
-      const double r = ExpectedRange(l, seen.Norm());
+      const VisiblePart seen = Visible(l, x, cos_yaw, sin_yaw);
+      const double bearing = std::atan2(seen.centroid.y, seen.centroid.x);
+      const double r = ExpectedRange(seen);
       bool explained = false;
       for (const SemanticObservation& z : frame) {
         if (z.cls != l.cls) continue;

@@ -6,10 +6,11 @@
 //
 //   detection j   p(z_j | x) = (1 - c) max_L N(r_j - r^(L, x); sigma_r) N(theta_j - theta^(L,
 //                 x); sigma_theta) + c / (r_max 2 fov_half)
-//                 over the landmarks L of z_j's class, with r^ = |L - x| - the visible-surface
-//                 offset and theta^ = atan2(L - x) - yaw (Eq. 9), L the footprint's centroid
-//                 or, for a footprint cut by the edge of the view, the centroid of its visible
-//                 part (VisibleCentroid); c is the clutter weight
+//                 over the landmarks L of z_j's class, with theta^ = atan2(L - x) - yaw (Eq. 9),
+//                 L the footprint's centroid or, for a footprint cut by the edge of the view
+//                 or by the depth range, the centroid of its visible part (VisibleCentroid),
+//                 and r^ half-way from the visible part's nearest point to L (the camera's
+//                 points lie on the surfaces that face it); c is the clutter weight
 //                 (false positives and confused labels), uniform over the field of view;
 //   miss          each landmark that should be seen from x (in the field of view, within
 //                 miss_range_m, line of sight free on the grid) and that no detection of its
@@ -61,7 +62,9 @@ class SemanticMeasurementModel {
   // Whether the straight line from `from` to the landmark, up to its near side, crosses no
   // occupied cell of the grid.
   bool LineOfSightFree(const Vec2& from, const Landmark& l) const;
-  // The range the camera would report for landmark l seen from a point at distance d.
+  // The range the camera would report for landmark l seen from a point at distance d from
+  // its centroid, when the view is not known (the rings of the landmark proposal, a pose
+  // without heading): d less range_offset_fraction of the footprint's smaller side.
   double ExpectedRange(const Landmark& l, double d) const;
   // Where the camera at pose x sees landmark l, in x's base frame: its footprint centroid, or,
   // when the footprint straddles an edge of the field of view, the centroid of the part
@@ -72,6 +75,17 @@ class SemanticMeasurementModel {
   // observation seen at another heading (SemanticObservation::view_yaw_rad), x's yaw is the
   // camera's axis then: the detection and frame likelihoods pass x turned by view_yaw_rad.
   Vec2 VisibleCentroid(const Landmark& l, const Pose2& x, double cos_yaw, double sin_yaw) const;
+  // The visible part's centroid (VisibleCentroid) and its distance from the camera (the
+  // nearest point of that part; 0 when the camera stands over it). The part is also cut
+  // by the camera's minimum depth (min_range_m), nearer than which it returns no points.
+  struct VisiblePart {
+    Vec2 centroid;
+    double nearest_m = 0.0;
+  };
+  VisiblePart Visible(const Landmark& l, const Pose2& x, double cos_yaw, double sin_yaw) const;
+  // The range the camera reports for the visible part v of a landmark: between its nearest
+  // point and its centroid (visible_depth_fraction of the way).
+  double ExpectedRange(const VisiblePart& v) const;
 
   const SemanticMeasurementParams& params() const { return params_; }
   const LandmarkMap& landmarks() const { return *landmarks_; }

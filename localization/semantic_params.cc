@@ -81,11 +81,13 @@ const std::vector<Field<SemanticMeasurementParams>>& MeasurementFields() {
       Real<M>("range_sigma_m", &M::range_sigma_m, 0.0, 100.0, true),
       Real<M>("bearing_sigma_rad", &M::bearing_sigma_rad, 0.0, M_PI, true),
       Real<M>("range_offset_fraction", &M::range_offset_fraction, 0.0, 1.0, false),
+      Real<M>("visible_depth_fraction", &M::visible_depth_fraction, 0.0, 1.0, false),
       Real<M>("clutter_weight", &M::clutter_weight, 0.0, 1.0, true),
       Real<M>("detection_prob", &M::detection_prob, 0.0, 0.999, false),
       Real<M>("miss_range_m", &M::miss_range_m, 0.0, 100.0, false),
       Real<M>("fov_half_rad", &M::fov_half_rad, 0.0, M_PI, true),
       Real<M>("max_range_m", &M::max_range_m, 0.0, 100.0, true),
+      Real<M>("min_range_m", &M::min_range_m, 0.0, 100.0, false),
       Real<M>("max_log_ratio", &M::max_log_ratio, 0.0, 100.0, true),
   };
   return fields;
@@ -145,6 +147,9 @@ SemanticParams ParseSemanticParams(const YamlField& block, SemanticParams p) {
     for (const auto& f : MeasurementFields()) {
       if (m.Has(f.name)) f.Read(m[f.name], &p.measurement);
     }
+    if (!(p.measurement.min_range_m < p.measurement.max_range_m)) {
+      m.Fail("min_range_m must be below max_range_m");
+    }
   }
   return p;
 }
@@ -157,6 +162,9 @@ void CheckSemanticParams(const SemanticParams& p, const std::string& source) {
     if (auto err = f.Check(p.measurement)) {
       throw InputError(source, 0, std::string("measurement.") + f.name, *err);
     }
+  }
+  if (!(p.measurement.min_range_m < p.measurement.max_range_m)) {
+    throw InputError(source, 0, "measurement.min_range_m", "must be below max_range_m");
   }
 }
 

@@ -44,6 +44,17 @@ struct SemanticMeasurementParams {
   // landmark's smaller footprint side (its near half is what the camera sees): expected range
   // = |landmark - x| - range_offset_fraction * min(length, width).
   double range_offset_fraction = 0.25;
+  // With the view known (a particle's pose), the observed range lies between the distance to
+  // the nearest point of the landmark's visible part (Visible) and the distance to that
+  // part's centroid, this fraction of the way. Measured in session 21 on 600 random free
+  // poses each of the paper world and of a generated hotel (d435_320x240, perfect
+  // segmentation, true footprints; a scratch test, numbers in notes/semantic_results.md):
+  // residuals (observed - expected) median +0.03 / -0.01 m, 16-84 % -0.08..+0.17 /
+  // -0.16..+0.10 m, against +0.02 / -0.05 m and -0.12..+0.14 / -0.24..+0.07 m for the
+  // centroid less range_offset_fraction of the smaller side, whose errors on objects seen
+  // along their length (a sofa seen from one end) reach -0.3 m median and beyond -0.7 m for
+  // 10-20 % of those views (0-3 % here).
+  double visible_depth_fraction = 0.5;
   // Mixture weight of a clutter detection (false positive or confused label), uniform over
   // the camera's range and field of view (Probabilistic Robotics 6.6: a z_rand for features).
   // 0.1: the segmentation model's 5 % confusions plus its false positives.
@@ -60,6 +71,9 @@ struct SemanticMeasurementParams {
   // 0.48 rad either side (its 69 deg is the 16:9 stream's); used to 4 m.
   double fov_half_rad = 0.48;
   double max_range_m = 4.0;
+  // The camera's minimum depth (rgbd_camera.h: 0.3 m, about the D435's at 640 x 480): a
+  // landmark is seen by its part beyond it.
+  double min_range_m = 0.3;
   // Each detection's log-likelihood ratio against clutter is capped at this value (log 20):
   // one detection can favour a pose by a factor 20 at most, so a few confident detections do
   // not collapse the belief before the laser has had its say (in the spirit of f;

@@ -121,6 +121,8 @@ TEST(SemanticParams, YamlBlockOverridesAndRejectsBadInput) {
   EXPECT_EQ(message("semantic:\n  rival_min_weight: 0\n"), "");
   EXPECT_NE(message("semantic:\n  rival_min_weight: 1.5\n").find("rival_min_weight"),
             std::string::npos);
+  EXPECT_NE(message("semantic:\n  measurement: {min_range_m: 5}\n").find("min_range_m"),
+            std::string::npos);
   // The AMCL reader skips the semantic block of the same file.
   EXPECT_NO_THROW(ParseAmclParams("max_particles: 3000\nsemantic:\n  epsilon: 0.5\n", "p.yaml"));
 }

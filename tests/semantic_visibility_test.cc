@@ -3,6 +3,7 @@
 // against analytic geometry and against the simulated camera's bearings.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -71,13 +72,43 @@ TEST(SemanticVisibility, FootprintCutByTheEdgeOfViewIsSeenAtItsVisibleCentroid) 
   EXPECT_NEAR(c.x, 10.0 / 3.0, 1e-9);
   EXPECT_NEAR(c.y, 8.0 / 3.0, 1e-9);
 
-  // Wholly inside, wholly outside, or around the camera: the footprint's centroid.
-  for (const Vec2 p :
-       {Vec2{3.0, 0.5}, Vec2{-3.0, 0.0}, Vec2{0.0, 5.0}, Vec2{0.2, 0.1}, Vec2{5.0, 0.0}}) {
+  // Wholly inside or wholly outside: the footprint's centroid.
+  for (const Vec2 p : {Vec2{3.0, 0.5}, Vec2{-3.0, 0.0}, Vec2{0.0, 5.0}, Vec2{5.0, 0.0}}) {
     c = model.VisibleCentroid(Box(p, 0.3, 1.0, 0.5), origin, 1.0, 0.0);
     EXPECT_NEAR(c.x, p.x, 1e-12);
     EXPECT_NEAR(c.y, p.y, 1e-12);
   }
+}
+
+TEST(SemanticVisibility, AFootprintAroundOrBesideTheCameraIsSeenByItsPartAhead) {
+  // Half field of view 45 degrees (|y| <= x), minimum depth 0.3 m (the presets').
+  const SemanticMeasurementModel model = ModelWithHalfFov(M_PI / 4.0);
+  ASSERT_DOUBLE_EQ(model.params().min_range_m, 0.3);
+  const Pose2 origin{0.0, 0.0, 0.0};
+  // The camera over a 4 m square (a robot under a table): the camera sees the trapezoid
+  // 0.3 <= x <= 2, |y| <= x; sides 0.6 and 4 m, 1.7 m apart, centroid at x = 0.3 + 1.7 (0.6 +
+  // 2 * 4) / (3 (0.6 + 4)), nearest point (0.3, 0).
+  SemanticMeasurementModel::VisiblePart v =
+      model.Visible(Box({0.0, 0.0}, 0.0, 4.0, 4.0), origin, 1.0, 0.0);
+  EXPECT_NEAR(v.centroid.x, 0.3 + 1.7 * 8.6 / 13.8, 1e-9);
+  EXPECT_NEAR(v.centroid.y, 0.0, 1e-9);
+  EXPECT_NEAR(v.nearest_m, 0.3, 1e-9);
+  // A 2 m x 0.9 m sofa beside the camera, its long side along y (x 0.2..1.1, y -0.2..1.8):
+  // the camera stands inside its circumscribed circle, and its centroid (0.65, 0.8) lies
+  // outside the view, 0.89 rad to the left. What the camera sees is 0.3 <= x <= 1.1,
+  // -0.2 <= y <= x: area 0.72 m^2, centroid (0.54667 / 0.72, 0.20133 / 0.72), 0.35 rad left.
+  const Landmark sofa = Box({0.65, 0.8}, M_PI / 2.0, 2.0, 0.9);
+  v = model.Visible(sofa, origin, 1.0, 0.0);
+  EXPECT_NEAR(v.centroid.x, (0.44366667 + 0.121 - 0.018) / 0.72, 1e-6);
+  EXPECT_NEAR(v.centroid.y, 0.5 * (0.44366667 - 0.044 + 0.003) / 0.72, 1e-6);
+  EXPECT_NEAR(v.nearest_m, 0.3, 1e-9);
+  // The expected range lies half-way from the nearest point to the centroid.
+  EXPECT_NEAR(model.ExpectedRange(v), 0.3 + 0.5 * (v.centroid.Norm() - 0.3), 1e-12);
+  // A footprint wholly in view: its centroid, and its distance to the nearest corner or side.
+  v = model.Visible(Box({3.0, 0.0}, 0.0, 1.0, 0.5), origin, 1.0, 0.0);
+  EXPECT_NEAR(v.nearest_m, 2.5, 1e-12);
+  v = model.Visible(Box({3.0, 1.0}, 0.0, 1.0, 0.5), origin, 1.0, 0.0);
+  EXPECT_NEAR(v.nearest_m, std::hypot(2.5, 0.75), 1e-12);
 }
 
 TEST(SemanticVisibility, FootprintBeyondTheMaximumDepthIsSeenByItsNearPart) {
@@ -216,6 +247,75 @@ TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
               visible_error.size(), visible, centroid);
   EXPECT_LT(visible, 0.5 * centroid) << visible << " rad against " << centroid << " rad over "
                                      << visible_error.size() << " detections";
+}
+
+TEST(SemanticVisibility, SimulatedCameraRangesLieBetweenTheNearestPointAndTheCentroid) {
+  // Frames of the paper building and of a generated hotel from random free poses, perfect
+  // segmentation, the objects' true footprints as landmarks: the range the camera reports
+  // (Eq. 10) against the model's expected range (half-way from the visible part's nearest
+  // point to its centroid), and against the visible centroid less a quarter of the smaller
+  // side (the bearing-free rule of the rings). Over all detections both are unbiased to a
+  // few centimetres; for an object seen along its length (its visible part 0.7 m deep or
+  // more: a sofa or a bed from one end) the centroid rule expects the object 0.2-0.3 m too
+  // near, and misses by more than 0.7 m in one view in five on the hotel.
+  for (const char* name : {"paper", "hotel"}) {
+    GeneratorParams gp;
+    gp.template_name = name;
+    gp.seed = 1;
+    const World world = GenerateWorld(gp);
+    const RobotDescription robot;
+    const PhysicsWorld physics(world, robot);
+    RgbdCameraParams cp = RgbdCameraParamsFor(robot);
+    cp.intrinsics = CameraPreset("d435_320x240");
+    cp.segmentation.enabled = false;
+    RgbdCamera camera(world, cp);
+    const SemanticMeasurementModel model =
+        ModelWithHalfFov(std::atan(cp.intrinsics.cx / cp.intrinsics.fx));
+    Rng pose_rng(21), rng(5);
+    RgbdFrame frame;
+    std::vector<double> visible, centroid, deep_visible, deep_centroid;
+    for (int n = 0; n < 600; ++n) {
+      const Pose2 x = DrawFreePose(world, physics, pose_rng);
+      camera.CaptureAt(x, 0.0, rng, &frame);
+      for (const SemanticObservation& z : ExtractSemanticObservations(frame)) {
+        if (z.truth_object_index < 0) continue;
+        const Polygon box = ObjectFootprint(world.objects[z.truth_object_index]);
+        const Vec2 e1 = box[1] - box[0], e2 = box[2] - box[1];
+        const Landmark l =
+            Box((box[0] + box[2]) * 0.5, std::atan2(e1.y, e1.x), e1.Norm(), e2.Norm());
+        const SemanticMeasurementModel::VisiblePart v =
+            model.Visible(l, x, std::cos(x.yaw_rad), std::sin(x.yaw_rad));
+        visible.push_back(z.range_m - model.ExpectedRange(v));
+        centroid.push_back(z.range_m - model.ExpectedRange(l, v.centroid.Norm()));
+        if (v.centroid.Norm() - v.nearest_m > 0.7) {
+          deep_visible.push_back(visible.back());
+          deep_centroid.push_back(centroid.back());
+        }
+      }
+    }
+    ASSERT_GE(visible.size(), 300u) << name;
+    ASSERT_GE(deep_visible.size(), 20u) << name;
+    const auto median = [](std::vector<double> v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    const auto beyond = [](const std::vector<double>& v, double m) {
+      return static_cast<double>(
+                 std::count_if(v.begin(), v.end(), [m](double e) { return std::abs(e) > m; })) /
+             static_cast<double>(v.size());
+    };
+    std::printf(
+        "%s: %zu detections, median residual %+.3f m (visible part) %+.3f m (centroid); "
+        "%zu deep views %+.3f / %+.3f m, beyond 0.7 m %.3f / %.3f\n",
+        name, visible.size(), median(visible), median(centroid), deep_visible.size(),
+        median(deep_visible), median(deep_centroid), beyond(deep_visible, 0.7),
+        beyond(deep_centroid, 0.7));
+    EXPECT_LT(std::abs(median(visible)), 0.05) << name;
+    EXPECT_LT(std::abs(median(deep_visible)), 0.15) << name;
+    EXPECT_LT(median(deep_centroid), -0.15) << name;
+    EXPECT_LE(beyond(visible, 0.7), beyond(centroid, 0.7)) << name;
+    EXPECT_LT(beyond(deep_visible, 0.7), 0.05) << name;
+  }
 }
 
 }  // namespace
