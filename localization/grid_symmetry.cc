@@ -233,11 +233,13 @@ bool GridSymmetries::HoldsAt(const Pose2& t, const WallView& view) const {
 }
 
 bool GridSymmetries::TwinAt(const Pose2& t, const WallView& view) const {
-  if (!HoldsAt(t, view)) return false;
+  const WallView twin = See(t.Transform(view.at));
+  const Pose2 back = InversePose(t);
+  if (MatchedFraction(back, twin) < params_.min_match_fraction) return false;
   const double d = params_.continuum_shift_m;
   for (const Vec2& shift : {Vec2{d, 0.0}, Vec2{-d, 0.0}, Vec2{0.0, d}, Vec2{0.0, -d}}) {
-    const Pose2 moved{t.x + shift.x, t.y + shift.y, t.yaw_rad};
-    if (MatchedFraction(moved, view) >= params_.min_match_fraction) return false;
+    const Pose2 moved{back.x + shift.x, back.y + shift.y, back.yaw_rad};
+    if (MatchedFraction(moved, twin) >= params_.min_match_fraction) return false;
   }
   return true;
 }

@@ -78,10 +78,17 @@ class GridSymmetries {
   // (both matched fractions at least min_match_fraction).
   bool HoldsAt(const Pose2& t, const WallView& view) const;
   bool HoldsAt(const Pose2& t, const Vec2& p) const { return HoldsAt(t, See(p)); }
-  // Whether t holds at view.at as a copy of one place, not of a stretch of featureless wall:
-  // t moved by continuum_shift_m along either map axis must not carry the view too (a
-  // corridor seen without its ends is a copy of itself shifted along it, and that belief is
-  // the filter's spread along the corridor, not a second place).
+  // Whether the twin t view.at is a place the robot could be at while the map explains its
+  // scans at view.at: what the lidar sees at the twin lands on walls about view.at under the
+  // inverse of t (a matched fraction of at least min_match_fraction). One way only: AMCL's
+  // likelihood field scores where the beams end, never a wall that no beam reached, so a
+  // place whose walls are a part of the estimate's (a corridor junction without the wall
+  // that closes the estimate's) fits the scans made there as well as the estimate does. The
+  // other way round the twin lacks walls the robot at view.at sees, and the updates tell
+  // the two apart. And a copy of one place, not of a stretch of featureless wall: the
+  // inverse moved by continuum_shift_m along either map axis must not carry the twin's view
+  // too (a corridor seen without its ends is a copy of itself shifted along it, and that
+  // belief is the filter's spread along the corridor, not a second place).
   bool TwinAt(const Pose2& t, const WallView& view) const;
 
  private:

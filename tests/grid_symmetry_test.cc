@@ -76,6 +76,36 @@ TEST(GridSymmetries, TwoIdenticalRoomsInARowAreAShiftApart) {
   }
 }
 
+TEST(GridSymmetries, APlaceWhoseWallsArePartOfTheEstimatesIsItsTwinOneWayOnly) {
+  // Two rooms 7 m apart, the second with a 1.5 m partition standing out of its right wall. A
+  // robot in the first room makes scans whose beams all end on walls the second room has too,
+  // so the likelihood field explains them in the second room as well: believing the second,
+  // the first is a twin. Believing the first, the second is none: a robot there would see the
+  // partition, which the first room lacks. Both ways (HoldsAt) the rooms are no copies.
+  Drawing d(14.0, 6.0);
+  d.Room(1.0, 1.0, 1.5);
+  d.Room(8.0, 1.0, 1.5);
+  d.Box(10.4, 2.5, 11.9, 2.6);  // the partition, from the second room's right wall
+  const GridSymmetries s(d.Map());
+  const Vec2 o = Origin(d);
+  const Vec2 in_first{o.x + 2.0, o.y + 3.0}, in_second{o.x + 9.0, o.y + 3.0};
+  int found = 0;
+  for (const Pose2& t : s.transforms()) {
+    if (std::abs(t.yaw_rad) > 0.01 || std::abs(std::abs(t.x) - 7.0) > 0.1 || std::abs(t.y) > 0.1) {
+      continue;
+    }
+    ++found;
+    if (t.x < 0.0) {  // from the second room to the first
+      EXPECT_TRUE(s.TwinAt(t, s.See(in_second)));
+      EXPECT_FALSE(s.HoldsAt(t, in_second));
+    } else {
+      EXPECT_FALSE(s.TwinAt(t, s.See(in_first)));
+      EXPECT_FALSE(s.HoldsAt(t, in_first));
+    }
+  }
+  EXPECT_EQ(found, 2);
+}
+
 TEST(GridSymmetries, ARoomWithADifferentDoorIsNoCopy) {
   Drawing d(14.0, 6.0);
   d.Room(1.0, 1.0, 0.5);
