@@ -195,12 +195,14 @@ TEST(SemanticVisibility, ADetectionAtTheEdgeOfViewFavoursTheTrueHeading) {
   EXPECT_GT(at_truth, at_centred + 0.1) << at_truth << " against " << at_centred;
 }
 
-TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
-  // Frames of the paper building from random free poses, perfect segmentation: for every
-  // detection of an object whose footprint the view's edge cuts, the bearing the camera
-  // reports is nearer the visible part's centroid than the whole footprint's.
+// Frames of a generated world (`template_name`, seed 1) from `poses` random free poses, the
+// d435_320x240 camera with perfect segmentation: calls fn(x, z, l, model) for every detection
+// z of an object at pose x, l the object's true footprint as a landmark, model the measurement
+// model with the camera's field of view.
+template <typename Fn>
+void ForEachPerfectDetection(const char* template_name, int poses, Fn fn) {
   GeneratorParams gp;
-  gp.template_name = "paper";
+  gp.template_name = template_name;
   gp.seed = 1;
   const World world = GenerateWorld(gp);
   const RobotDescription robot;
@@ -209,13 +211,11 @@ TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
   cp.intrinsics = CameraPreset("d435_320x240");
   cp.segmentation.enabled = false;  // perfect segmentation
   RgbdCamera camera(world, cp);
-  const double fov_half = std::atan(cp.intrinsics.cx / cp.intrinsics.fx);
-  const SemanticMeasurementModel model = ModelWithHalfFov(fov_half);
-
+  const SemanticMeasurementModel model =
+      ModelWithHalfFov(std::atan(cp.intrinsics.cx / cp.intrinsics.fx));
   Rng pose_rng(21), rng(5);
   RgbdFrame frame;
-  std::vector<double> visible_error, centroid_error;
-  for (int n = 0; n < 250; ++n) {
+  for (int n = 0; n < poses; ++n) {
     const Pose2 x = DrawFreePose(world, physics, pose_rng);
     camera.CaptureAt(x, 0.0, rng, &frame);
     for (const SemanticObservation& z : ExtractSemanticObservations(frame)) {
@@ -223,17 +223,29 @@ TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
       const Polygon box = ObjectFootprint(world.objects[z.truth_object_index]);
       ASSERT_EQ(box.size(), 4u);
       const Vec2 e1 = box[1] - box[0], e2 = box[2] - box[1];
-      const Landmark l = Box((box[0] + box[2]) * 0.5, std::atan2(e1.y, e1.x), e1.Norm(), e2.Norm());
-      const double c = std::cos(x.yaw_rad), s = std::sin(x.yaw_rad);
-      const Vec2 d = l.centroid - x.Position();
-      const Vec2 whole{c * d.x + s * d.y, -s * d.x + c * d.y};
-      const Vec2 seen = model.VisibleCentroid(l, x, c, s);
-      if ((seen - whole).Norm() < 0.05) continue;  // not cut by the view's edge
-      visible_error.push_back(std::abs(NormalizeAngle(z.bearing_rad - std::atan2(seen.y, seen.x))));
-      centroid_error.push_back(
-          std::abs(NormalizeAngle(z.bearing_rad - std::atan2(whole.y, whole.x))));
+      fn(x, z, Box((box[0] + box[2]) * 0.5, std::atan2(e1.y, e1.x), e1.Norm(), e2.Norm()), model);
     }
   }
+}
+
+TEST(SemanticVisibility, SimulatedCameraBearingsFollowTheVisiblePart) {
+  // Frames of the paper building from random free poses, perfect segmentation: for every
+  // detection of an object whose footprint the view's edge cuts, the bearing the camera
+  // reports is nearer the visible part's centroid than the whole footprint's.
+  std::vector<double> visible_error, centroid_error;
+  ForEachPerfectDetection("paper", 250,
+                          [&](const Pose2& x, const SemanticObservation& z, const Landmark& l,
+                              const SemanticMeasurementModel& model) {
+                            const double c = std::cos(x.yaw_rad), s = std::sin(x.yaw_rad);
+                            const Vec2 d = l.centroid - x.Position();
+                            const Vec2 whole{c * d.x + s * d.y, -s * d.x + c * d.y};
+                            const Vec2 seen = model.VisibleCentroid(l, x, c, s);
+                            if ((seen - whole).Norm() < 0.05) return;  // not cut by the edge
+                            visible_error.push_back(std::abs(
+                                NormalizeAngle(z.bearing_rad - std::atan2(seen.y, seen.x))));
+                            centroid_error.push_back(std::abs(
+                                NormalizeAngle(z.bearing_rad - std::atan2(whole.y, whole.x))));
+                          });
   ASSERT_GE(visible_error.size(), 20u);
   double visible = 0.0, centroid = 0.0;
   for (size_t i = 0; i < visible_error.size(); ++i) {
@@ -259,40 +271,20 @@ TEST(SemanticVisibility, SimulatedCameraRangesLieBetweenTheNearestPointAndTheCen
   // more: a sofa or a bed from one end) the centroid rule expects the object 0.2-0.3 m too
   // near, and misses by more than 0.7 m in one view in five on the hotel.
   for (const char* name : {"paper", "hotel"}) {
-    GeneratorParams gp;
-    gp.template_name = name;
-    gp.seed = 1;
-    const World world = GenerateWorld(gp);
-    const RobotDescription robot;
-    const PhysicsWorld physics(world, robot);
-    RgbdCameraParams cp = RgbdCameraParamsFor(robot);
-    cp.intrinsics = CameraPreset("d435_320x240");
-    cp.segmentation.enabled = false;
-    RgbdCamera camera(world, cp);
-    const SemanticMeasurementModel model =
-        ModelWithHalfFov(std::atan(cp.intrinsics.cx / cp.intrinsics.fx));
-    Rng pose_rng(21), rng(5);
-    RgbdFrame frame;
     std::vector<double> visible, centroid, deep_visible, deep_centroid;
-    for (int n = 0; n < 600; ++n) {
-      const Pose2 x = DrawFreePose(world, physics, pose_rng);
-      camera.CaptureAt(x, 0.0, rng, &frame);
-      for (const SemanticObservation& z : ExtractSemanticObservations(frame)) {
-        if (z.truth_object_index < 0) continue;
-        const Polygon box = ObjectFootprint(world.objects[z.truth_object_index]);
-        const Vec2 e1 = box[1] - box[0], e2 = box[2] - box[1];
-        const Landmark l =
-            Box((box[0] + box[2]) * 0.5, std::atan2(e1.y, e1.x), e1.Norm(), e2.Norm());
-        const SemanticMeasurementModel::VisiblePart v =
-            model.Visible(l, x, std::cos(x.yaw_rad), std::sin(x.yaw_rad));
-        visible.push_back(z.range_m - model.ExpectedRange(v));
-        centroid.push_back(z.range_m - model.ExpectedRange(l, v.centroid.Norm()));
-        if (v.centroid.Norm() - v.nearest_m > 0.7) {
-          deep_visible.push_back(visible.back());
-          deep_centroid.push_back(centroid.back());
-        }
-      }
-    }
+    ForEachPerfectDetection(
+        name, 600,
+        [&](const Pose2& x, const SemanticObservation& z, const Landmark& l,
+            const SemanticMeasurementModel& model) {
+          const SemanticMeasurementModel::VisiblePart v =
+              model.Visible(l, x, std::cos(x.yaw_rad), std::sin(x.yaw_rad));
+          visible.push_back(z.range_m - model.ExpectedRange(v));
+          centroid.push_back(z.range_m - model.ExpectedRange(l, v.centroid.Norm()));
+          if (v.centroid.Norm() - v.nearest_m > 0.7) {
+            deep_visible.push_back(visible.back());
+            deep_centroid.push_back(centroid.back());
+          }
+        });
     ASSERT_GE(visible.size(), 300u) << name;
     ASSERT_GE(deep_visible.size(), 20u) << name;
     const auto median = [](std::vector<double> v) {
