@@ -3,7 +3,8 @@
 // reading as its end point and direction in the robot's base frame (the laser mount folded
 // in). Readings that are NaN (dropout), -inf (too close), +inf (no return) or outside the
 // range limits are dropped here, so no model ever sees them and a scan without one usable
-// beam weighs nothing.
+// beam weighs nothing; of the readings without a return (+inf or at least the range limit)
+// only the direction is kept, for the free-space evidence (free_space_evidence.h).
 #pragma once
 
 #include <cstddef>
@@ -15,12 +16,16 @@
 namespace semloc {
 
 struct ScanBeams {
-  Pose2 sensor_pose;         // laser mount in the base frame
-  double range_min_m = 0.0;  // the limits the readings were checked against
-  double range_max_m = 0.0;  // also z_max of the z_rand and z_max terms
+  Pose2 sensor_pose;                    // laser mount in the base frame
+  double range_min_m = 0.0;             // the limits the readings were checked against
+  double range_max_m = 0.0;             // also z_max of the z_rand and z_max terms
   std::vector<float> end_x_m, end_y_m;  // beam end point, base frame
   std::vector<float> dir_cos, dir_sin;  // beam direction, base frame
   std::vector<float> range_m;           // measured range
+  // The selected readings that saw nothing within range_max_m (+inf, or at or beyond the
+  // limit): their directions in the base frame. No sensor model scores them (see above);
+  // they say the ray was free out to range_max_m (free_space_evidence.h).
+  std::vector<float> free_dir_cos, free_dir_sin;
 
   size_t size() const { return range_m.size(); }
   bool empty() const { return range_m.empty(); }

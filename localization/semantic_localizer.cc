@@ -4,6 +4,8 @@
 #include <cmath>
 #include <optional>
 
+#include "localization/free_space_evidence.h"
+
 namespace semloc {
 
 namespace {
@@ -328,7 +330,32 @@ double SemanticLocalizer::EvidenceLogOdds(const AmclParams& p, const Evidence& e
   CommonBeams(e, x, y);
   const Pose2 fit = Refine(p, e, y);
   if (y_fit) *y_fit = fit;
-  return LogLikelihoodOnCommonBeams(p, e, fit) - LogLikelihoodOnCommonBeams(p, e, Refine(p, e, x));
+  const Pose2 x_fit = Refine(p, e, x);
+  return LogLikelihoodOnCommonBeams(p, e, fit) - LogLikelihoodOnCommonBeams(p, e, x_fit) +
+         FreeSpaceLogOdds(e, x_fit, fit);
+}
+
+double SemanticLocalizer::FreeSpaceLogOdds(const Evidence& e, const Pose2& x,
+                                           const Pose2& y) const {
+  if (!(params_.twin_free_space_log_ratio > 0.0)) return 0.0;
+  const double margin = params_.twin_free_space_margin_m;
+  const double spread = params_.twin_free_space_spread_rad;
+  const OccupancyGrid& g = map_->grid;
+  const FreeSpaceCount at_x = CountBeamsThroughWalls(g, *e.beams, x, margin, spread);
+  const FreeSpaceCount at_y = CountBeamsThroughWalls(g, *e.beams, y, margin, spread);
+  const double checked = std::max(at_x.checked, at_y.checked);
+  // Only a clear case speaks: one pose sends (almost) no beam through a wall, the other
+  // many. Two poses that both send some are both off (a cluster's mean early on, a pose
+  // beyond the refinement's reach), and their counts say how far off, not which is the place.
+  const auto clean = [&](const FreeSpaceCount& c) {
+    return c.through_walls <= params_.twin_free_space_consistent_fraction * checked;
+  };
+  const auto crossed = [&](const FreeSpaceCount& c) {
+    return c.through_walls >= params_.twin_free_space_violating_fraction * checked;
+  };
+  if (clean(at_x) && crossed(at_y)) return -params_.twin_free_space_log_ratio;
+  if (clean(at_y) && crossed(at_x)) return params_.twin_free_space_log_ratio;
+  return 0.0;
 }
 
 double SemanticLocalizer::ReplayLogOdds(const AmclParams& p, const Pose2& t) {

@@ -47,6 +47,12 @@
 //                  within its range are copies both ways, and not of a featureless stretch),
 //                  so a bare corridor that is its own image turned by 180 degrees is not
 //                  taken for told apart.
+//                  Free space (twin_free_space_*): the likelihood field never sees a wall
+//                  that one of the two places has where the other's beams went (a corridor
+//                  junction that lacks the wall closing the estimate's), so each update also
+//                  counts the beams sent through walls at the two refined poses
+//                  (free_space_evidence.h); when one pose sends (almost) none and the other
+//                  many, the clean one gains a fixed log ratio.
 #pragma once
 
 #include <deque>
@@ -146,10 +152,13 @@ class SemanticLocalizer {
   // x moved to the best pose (on the common beams) within about 0.3 m and 0.12 rad of it.
   Pose2 Refine(const AmclParams& p, const Evidence& e, const Pose2& x) const;
   // The log odds that `e` gives twin pose y against estimate x, each refined (y's refined
-  // pose into y_fit when given); an impossible y (no free map cell near it) is told apart.
+  // pose into y_fit when given), with the free-space evidence at the refined poses; an
+  // impossible y (no free map cell near it) is told apart.
   double EvidenceLogOdds(const AmclParams& p, const Evidence& e, const Pose2& x, const Pose2& y,
                          Pose2* y_fit = nullptr);
   bool NearFreeCell(const Vec2& p) const;
+  // The free-space evidence of `e` for y against x (twin_free_space_*), bounded.
+  double FreeSpaceLogOdds(const Evidence& e, const Pose2& x, const Pose2& y) const;
   // A twin opened now has missed the updates before: their evidence (kept in history_) for
   // the transform t, with the twin's past poses t applied to the past estimates.
   double ReplayLogOdds(const AmclParams& p, const Pose2& t);

@@ -119,6 +119,13 @@ const std::vector<Field<SemanticParams>>& Fields() {
       Real<P>("twin_separation_m", &P::twin_separation_m, 0.0, 1000.0, true),
       Real<P>("rival_min_weight", &P::rival_min_weight, 0.0, 1.0, false),
       Integer<P>("twin_history_updates", &P::twin_history_updates, 0, 1000),
+      Real<P>("twin_free_space_log_ratio", &P::twin_free_space_log_ratio, 0.0, 100.0, false),
+      Real<P>("twin_free_space_margin_m", &P::twin_free_space_margin_m, 0.0, 10.0, false),
+      Real<P>("twin_free_space_spread_rad", &P::twin_free_space_spread_rad, 0.0, 1.0, false),
+      Real<P>("twin_free_space_consistent_fraction", &P::twin_free_space_consistent_fraction, 0.0,
+              1.0, false),
+      Real<P>("twin_free_space_violating_fraction", &P::twin_free_space_violating_fraction, 0.0,
+              1.0, false),
   };
   return fields;
 }

@@ -182,6 +182,26 @@ struct SemanticParams {
   // earlier 30 (7 m), which forgot the room before the corridor's copies were met
   // (notes/semantic_results.md, session 15).
   int twin_history_updates = 400;
+  // The guard's free-space evidence (free_space_evidence.h): the likelihood field that the
+  // filter and the rest of the guard use scores only where beams end, so it never sees a
+  // wall that one place has and the other lacks where the beams went. At each update, a
+  // beam counts against a pose when its ray (and its rays turned by
+  // +-twin_free_space_spread_rad) meets a wall of the map more than twin_free_space_margin_m
+  // short of where the reading ended (for a beam without a return, short of the lidar's
+  // range). When one of the two poses sends at most twin_free_space_consistent_fraction of
+  // the beams through walls and the other at least twin_free_space_violating_fraction, the
+  // update adds twin_free_space_log_ratio to the clean one's side; otherwise nothing (both
+  // are off, or neither is). 0 turns it off (session 21's guard). The defaults: 2.0, so that
+  // two such updates outweigh the switch margin (log 20) and four tell a twin apart; a
+  // margin of four cells, the wall's surface and the likelihood field's sigma_hit (0.2 m);
+  // a spread of 0.05 rad, 0.15 m (three cells) at 3 m; the fractions from the traces of
+  // session 22 (notes/semantic_results.md): early cluster means 0.4-0.5 m off send 2-6 % of
+  // 180 beams through walls, a corridor's closing wall in view 10-20 %.
+  double twin_free_space_log_ratio = 2.0;
+  double twin_free_space_margin_m = 0.2;
+  double twin_free_space_spread_rad = 0.05;
+  double twin_free_space_consistent_fraction = 0.02;
+  double twin_free_space_violating_fraction = 0.1;
 };
 
 // Algorithm 2 as the paper runs it (all switches off).

@@ -88,10 +88,20 @@ TEST(AmclSensor, SelectBeamsSpacesEvenlyAndDropsInvalidReadings) {
   scan.ranges_m[100] = 7.0f;
   SelectBeams(scan, 10, -1, -1, &b);
   EXPECT_EQ(b.size(), 4u);
-  // laser_max_range narrows the scan's limit.
+  // Of those, the readings without a return (+inf, 5.0 and 7.0: at or beyond the maximum)
+  // keep their directions as free rays; NaN, -inf and too short say nothing.
+  ASSERT_EQ(b.free_dir_cos.size(), 3u);
+  const double selected[3] = {1.0, 4.0, 5.0};  // scan beams 20, 80 and 100
+  for (size_t j = 0; j < 3; ++j) {
+    const double a = M_PI / 2 + (-1.0 + 0.01 * 20.0 * selected[j]);
+    EXPECT_NEAR(b.free_dir_cos[j], std::cos(a), 1e-6);
+    EXPECT_NEAR(b.free_dir_sin[j], std::sin(a), 1e-6);
+  }
+  // laser_max_range narrows the scan's limit: every 1 m reading is now beyond it.
   SelectBeams(scan, 10, -1, 0.5, &b);
   EXPECT_EQ(b.size(), 0u);
   EXPECT_EQ(b.range_max_m, 0.5);
+  EXPECT_EQ(b.free_dir_cos.size(), 10u - 3u);
   // All beams when the scan has fewer than max_beams.
   SelectBeams(scan, 1000, -1, -1, &b);
   EXPECT_EQ(b.size(), 181u - 6u);
@@ -105,7 +115,7 @@ TEST(AmclSensor, DistanceFieldIsEuclideanToTheNearestOccupiedCellAndCapped) {
   EXPECT_NEAR(map->distance_m[g.Index(33, 24)], 0.25, 1e-5);  // 3-4-5 cells
   EXPECT_NEAR(map->distance_m[g.Index(30, 35)], 0.75, 1e-5);
   EXPECT_FLOAT_EQ(map->distance_m[g.Index(99, 59)], 1.0f);  // capped
-  EXPECT_TRUE(map->free_cells.empty());  // unknown cells are not free
+  EXPECT_TRUE(map->free_cells.empty());                     // unknown cells are not free
 }
 
 TEST(AmclSensor, LikelihoodFieldPeaksAtTheTruePoseInBothWeightings) {
@@ -232,7 +242,7 @@ TEST(AmclSensor, CastRayFindsTheWallsOfABox) {
   EXPECT_NEAR(CastRay(g, 1.0f, 1.0f, 0.0f, -1.0f, 10.0f), 2.0, 1e-4);
   const float d = static_cast<float>(std::sqrt(0.5));
   EXPECT_NEAR(CastRay(g, 1.0f, 1.0f, d, d, 10.0f), std::sqrt(2.0), 1e-3);
-  EXPECT_FLOAT_EQ(CastRay(g, 1.0f, 1.0f, 1.0f, 0.0f, 1.5f), 1.5f);  // nothing within range
+  EXPECT_FLOAT_EQ(CastRay(g, 1.0f, 1.0f, 1.0f, 0.0f, 1.5f), 1.5f);     // nothing within range
   EXPECT_FLOAT_EQ(CastRay(g, -1.02f, 1.0f, 1.0f, 0.0f, 10.0f), 0.0f);  // starts in a wall
 }
 

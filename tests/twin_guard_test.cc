@@ -290,6 +290,31 @@ double ReportedAfterThinning(double rival_min_weight, int* rivals, bool grid_twi
   return localizer.ReportedMaxWeight(filter);
 }
 
+// Marks the cells whose centres lie inside the box (metres) free.
+void Carve(double x0, double y0, double x1, double y1, OccupancyGrid* g) {
+  for (int y = 0; y < g->height; ++y) {
+    for (int x = 0; x < g->width; ++x) {
+      const Vec2 c = g->CellCentre(x, y);
+      if (c.x > x0 && c.x < x1 && c.y > y0 && c.y < y1) g->At(x, y) = kCellFree;
+    }
+  }
+}
+
+// One cell of wall around the free space: every unknown cell next to a free one.
+void WallAround(OccupancyGrid* g) {
+  OccupancyGrid walled = *g;
+  for (int y = 1; y + 1 < g->height; ++y) {
+    for (int x = 1; x + 1 < g->width; ++x) {
+      if (g->At(x, y) != kCellUnknown) continue;
+      for (int d = 0; d < 4; ++d) {
+        const int nx = x + (d == 0) - (d == 1), ny = y + (d == 2) - (d == 3);
+        if (g->At(nx, ny) == kCellFree) walled.At(x, y) = kCellOccupied;
+      }
+    }
+  }
+  *g = std::move(walled);
+}
+
 // Two identical L m x 2 m halls (L = hall_length_m, 12 m unless said), one above the other
 // (10 m apart), with the same three landmarks near their right ends: a translation by (0, 10)
 // is a landmark symmetry there. The lower hall opens at its left end into a 6 m x 6 m room;
@@ -307,28 +332,10 @@ HallRun DriveOutOfTheRoom(int history_updates, double hall_length_m = 12.0) {
   const double l = hall_length_m;
   OccupancyGrid g(static_cast<int>(std::lround((l + 8.0) / 0.05)), 280, 0.05,
                   Pose2{-7.0, -1.0, 0.0}, kCellUnknown);
-  auto carve = [&](double x0, double y0, double x1, double y1) {
-    for (int y = 0; y < g.height; ++y) {
-      for (int x = 0; x < g.width; ++x) {
-        const double wx = -7.0 + (x + 0.5) * 0.05, wy = -1.0 + (y + 0.5) * 0.05;
-        if (wx > x0 && wx < x1 && wy > y0 && wy < y1) g.At(x, y) = kCellFree;
-      }
-    }
-  };
-  carve(-6.0, 0.0, 0.1, 6.0);  // the room
-  carve(0.0, 0.0, l, 2.0);     // the lower hall
-  carve(0.0, 10.0, l, 12.0);   // the upper hall
-  OccupancyGrid walled = g;
-  for (int y = 1; y + 1 < g.height; ++y) {
-    for (int x = 1; x + 1 < g.width; ++x) {
-      if (g.At(x, y) != kCellUnknown) continue;
-      for (int d = 0; d < 4; ++d) {
-        const int nx = x + (d == 0) - (d == 1), ny = y + (d == 2) - (d == 3);
-        if (g.At(nx, ny) == kCellFree) walled.At(x, y) = kCellOccupied;
-      }
-    }
-  }
-  g = walled;
+  Carve(-6.0, 0.0, 0.1, 6.0, &g);  // the room
+  Carve(0.0, 0.0, l, 2.0, &g);     // the lower hall
+  Carve(0.0, 10.0, l, 12.0, &g);   // the upper hall
+  WallAround(&g);
   const auto map = MakeAmclMap(g, 2.0);
   auto landmarks = std::make_shared<LandmarkMap>();
   for (const double dy : {0.0, 10.0}) {
@@ -375,6 +382,74 @@ HallRun DriveOutOfTheRoom(int history_updates, double hall_length_m = 12.0) {
   run.told_apart = localizer.stats().twins_told_apart;
   run.reported_max_weight = localizer.ReportedMaxWeight(filter);
   return run;
+}
+
+// Two 8 m x 2 m halls 10 m apart, each with a niche at its left end (so that neither is its
+// own half turn); the upper one is closed by a wall across it 4 m from its left end, the
+// lower one is open to its far end. A robot in the lower hall, 2 m from the
+// left end and facing along it, sees nothing ahead within its 3.5 m range, and every beam that
+// returns ends on a wall the upper hall has too: the likelihood field fits its scans in the
+// upper hall exactly as well, and the lower hall is the upper one's grid twin one way
+// (GridSymmetries::TwinAt). Believing the upper hall, the guard keeps the truth open at even
+// odds for ever on the laser's likelihood field alone; the free-space evidence sees the beams
+// that went through where the upper hall has its wall, and the belief moves to the truth.
+struct ClosedHallRun {
+  double error_m = 0.0;  // the estimate's distance from the truth after the updates
+  int grid_twins = 0, switches = 0;
+  double reported_max_weight = 0.0;
+};
+
+ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio) {
+  OccupancyGrid g(200, 300, 0.05, Pose2{-1.0, -1.0, 0.0}, kCellUnknown);
+  for (const double dy : {0.0, 10.0}) {
+    Carve(0.0, dy, 8.0, dy + 2.0, &g);        // a hall
+    Carve(0.0, dy + 1.9, 1.0, dy + 3.0, &g);  // a niche at its left end (no half turn)
+  }
+  WallAround(&g);
+  for (int y = 0; y < g.height; ++y) {  // the upper hall's cross wall, 0.1 m thick
+    for (int x = 0; x < g.width; ++x) {
+      const Vec2 c = g.CellCentre(x, y);
+      if (c.x > 4.0 && c.x < 4.1 && c.y > 10.0 && c.y < 12.0) g.At(x, y) = kCellOccupied;
+    }
+  }
+  const auto map = MakeAmclMap(g, 2.0);
+  AmclParams ap;
+  ap.max_particles = 1000;
+  Amcl filter(map, ap, 3);
+  SemanticParams sp = SemanticPlusParams();
+  sp.twin_free_space_log_ratio = free_space_log_ratio;
+  SemanticLocalizer localizer(std::make_shared<const LandmarkMap>(), map, sp, 5);
+  localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
+  const Pose2 truth{2.0, 1.0, 0.0}, believed{2.0, 11.0, 0.0};
+  Rng rng(7);
+  std::vector<Pose2> poses;
+  AppendAround(believed, 1000, rng, &poses);
+  filter.SetParticles(poses);
+  amcl_testing::ScanSpec spec;
+  const OdometryReading odom{0.0, Pose2{}, 0.0, 0.0};
+  for (int k = 0; k < 8; ++k) {
+    filter.ForceUpdate();
+    filter.Update(odom, amcl_testing::SimulateScan(map->grid, truth, spec, rng));
+    localizer.AfterUpdate(filter);
+  }
+  ClosedHallRun run;
+  run.error_m = PositionError(localizer.ReportedCluster(filter).mean, truth);
+  run.grid_twins = localizer.stats().grid_twins;
+  run.switches = localizer.stats().twin_switches;
+  run.reported_max_weight = localizer.ReportedMaxWeight(filter);
+  return run;
+}
+
+TEST(TwinGuard, FreeSpaceTellsAnOpenHallFromOneClosedByAWall) {
+  const ClosedHallRun without = BelieveTheClosedHall(0.0);
+  EXPECT_GE(without.grid_twins, 1);
+  EXPECT_EQ(without.switches, 0);
+  EXPECT_GT(without.error_m, 9.0);              // still in the upper hall
+  EXPECT_LT(without.reported_max_weight, 0.7);  // but not reported as localized
+  const ClosedHallRun with = BelieveTheClosedHall(SemanticPlusParams().twin_free_space_log_ratio);
+  EXPECT_GE(with.grid_twins, 1);
+  EXPECT_EQ(with.switches, 1);
+  EXPECT_LT(with.error_m, 0.3);  // moved to the truth
 }
 
 TEST(TwinGuard, ATwinOpenedLateIsScoredOnThePlaceTheRobotCameFrom) {
