@@ -438,6 +438,18 @@ void SemanticLocalizer::GuardTwins(Amcl& filter) {
       best = k;
     }
   }
+  // Among several twins the updates prefer, only one that outweighs every other by the same
+  // margin: copies the evidence cannot yet tell apart from each other keep the belief where
+  // it is, with its reported weight their share.
+  if (best < twins_.size()) {
+    for (size_t k = 0; k < twins_.size(); ++k) {
+      if (k != best &&
+          twins_[best].log_odds - twins_[k].log_odds <= params_.twin_switch_log_ratio) {
+        best = twins_.size();
+        break;
+      }
+    }
+  }
   if (best < twins_.size()) {
     const Pose2 t = twins_[best].transform;
     const double l = twins_[best].log_odds;

@@ -31,8 +31,9 @@
 //                  (ReportedMaxWeight), so convergence (convergence.h, the one definition)
 //                  waits until the updates have told every twin apart
 //                  (log odds < -twin_told_apart_log_ratio). A twin that becomes likelier
-//                  than the estimate by twin_switch_log_ratio takes the belief: the
-//                  particles are moved by T and the estimate becomes a twin.
+//                  than the estimate, and than every other twin, by twin_switch_log_ratio
+//                  takes the belief: the particles are moved by T and the estimate becomes
+//                  a twin (several copies the updates prefer alike keep it where it is).
 //                  Rivals: the other particle clusters of at least rival_min_weight when
 //                  the guard starts (or appearing later) join the twins, their prior log
 //                  odds the clusters' weight ratio and their pose their own refined fit,

@@ -399,9 +399,11 @@ struct ClosedHallRun {
   double reported_max_weight = 0.0;
 };
 
-ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio) {
-  OccupancyGrid g(200, 300, 0.05, Pose2{-1.0, -1.0, 0.0}, kCellUnknown);
-  for (const double dy : {0.0, 10.0}) {
+ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio, bool second_open_hall = false) {
+  OccupancyGrid g(200, 500, 0.05, Pose2{-1.0, -1.0, 0.0}, kCellUnknown);
+  std::vector<double> halls = {0.0, 10.0};
+  if (second_open_hall) halls.push_back(20.0);
+  for (const double dy : halls) {
     Carve(0.0, dy, 8.0, dy + 2.0, &g);        // a hall
     Carve(0.0, dy + 1.9, 1.0, dy + 3.0, &g);  // a niche at its left end (no half turn)
   }
@@ -438,6 +440,18 @@ ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio) {
   run.switches = localizer.stats().twin_switches;
   run.reported_max_weight = localizer.ReportedMaxWeight(filter);
   return run;
+}
+
+TEST(TwinGuard, TwoCopiesThatFitEquallyKeepTheBeliefUnconverged) {
+  // A second open hall 10 m above the closed one: the free-space evidence prefers both open
+  // halls to the belief, and nothing tells the two apart. No twin takes the belief, and the
+  // reported weight is the believed place's share among three.
+  const ClosedHallRun run =
+      BelieveTheClosedHall(SemanticPlusParams().twin_free_space_log_ratio, true);
+  EXPECT_GE(run.grid_twins, 2);
+  EXPECT_EQ(run.switches, 0);
+  EXPECT_GT(run.error_m, 9.0);
+  EXPECT_LT(run.reported_max_weight, 0.1);
 }
 
 TEST(TwinGuard, FreeSpaceTellsAnOpenHallFromOneClosedByAWall) {
