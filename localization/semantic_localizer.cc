@@ -351,7 +351,8 @@ double SemanticLocalizer::FreeSpaceLogOdds(const Evidence& e, const Pose2& x,
     return c.through_walls <= params_.twin_free_space_consistent_fraction * checked;
   };
   const auto crossed = [&](const FreeSpaceCount& c) {
-    return c.through_walls >= params_.twin_free_space_violating_fraction * checked;
+    return c.through_walls > 0 &&  // a scan without a beam to check says nothing
+           c.through_walls >= params_.twin_free_space_violating_fraction * checked;
   };
   if (clean(at_x) && crossed(at_y)) return -params_.twin_free_space_log_ratio;
   if (clean(at_y) && crossed(at_x)) return params_.twin_free_space_log_ratio;
