@@ -222,7 +222,8 @@ void LocalizeInWorld(const LocalizeOptions& o) {
                        {"f_ambiguity_guard", sp2->ambiguity_guard},
                        {"f_estimate_hysteresis", sp2->estimate_hysteresis},
                        {"g_late_landmark_part", sp2->late_landmark_part},
-                       {"h_initial_weights", sp2->initial_weights}}}};
+                       {"h_initial_weights", sp2->initial_weights},
+                       {"i_free_space_model", sp2->free_space_model}}}};
   }
   WriteJsonFile(j, o.report);
   std::cerr << o.method << " with " << r.particles << " particles: "

@@ -12,6 +12,7 @@
 #include "localization/amcl_bench_runner.h"
 #include "localization/amcl_filter.h"
 #include "localization/amcl_reference.h"
+#include "localization/free_space_evidence.h"
 #include "localization/likelihood_field_model.h"
 
 namespace semloc {
@@ -20,6 +21,15 @@ namespace {
 const AmclBenchSetup& Setup() {
   static const AmclBenchSetup s = MakeAmclBenchSetup();
   return s;
+}
+
+// n particles uniform over the map's free space (seed 1).
+ParticleSet UniformSet(const AmclMap& map, size_t n) {
+  const std::vector<Pose2> poses = UniformPoses(map, n, 1);
+  ParticleSet set;
+  set.Resize(n);
+  for (size_t i = 0; i < n; ++i) set.SetPose(i, poses[i]);
+  return set;
 }
 
 AmclParams FixedCount(int n) {
@@ -34,10 +44,7 @@ AmclParams FixedCount(int n) {
 void BM_LikelihoodField(benchmark::State& state) {
   const AmclBenchSetup& s = Setup();
   const size_t n = static_cast<size_t>(state.range(0));
-  const std::vector<Pose2> poses = UniformPoses(*s.map, n, 1);
-  ParticleSet set;
-  set.Resize(n);
-  for (size_t i = 0; i < n; ++i) set.SetPose(i, poses[i]);
+  const ParticleSet set = UniformSet(*s.map, n);
   LikelihoodFieldModel model(s.map, {});
   ScanBeams beams;
   std::vector<float> out(n);
@@ -61,6 +68,24 @@ void BM_LikelihoodFieldReference(benchmark::State& state) {
       static_cast<double>(n) * s.beams, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_LikelihoodFieldReference)->Arg(30000)->Unit(benchmark::kMillisecond);
+
+// semantic+'s free-space term (switch i, free_space_evidence.h) at its default 12 beams, with
+// the likelihood field's 60 beams above as the scale: what it adds to a sensor update.
+void BM_FreeSpaceTerm(benchmark::State& state) {
+  const AmclBenchSetup& s = Setup();
+  const size_t n = static_cast<size_t>(state.range(0));
+  const ParticleSet set = UniformSet(*s.map, n);
+  ScanBeams beams;
+  SelectBeams(s.scan, 60, -1.0, -1.0, &beams);
+  std::vector<float> out(n);
+  for (auto _ : state) {
+    AddFreeSpaceLogLikelihoods(s.map->grid, beams, set, 12, 0.2, 0.05, 0.1, 1.0, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["particles_per_s"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_FreeSpaceTerm)->Arg(10000)->Arg(30000)->Unit(benchmark::kMillisecond);
 
 // --- One filter iteration: motion + sensor + resample + clusters -------------------------
 

@@ -14,8 +14,11 @@
 // all three.
 #pragma once
 
+#include <span>
+
 #include "localization/amcl_beams.h"
 #include "localization/amcl_map.h"
+#include "localization/particle_set.h"
 #include "worlds/geometry.h"
 
 namespace semloc {
@@ -30,5 +33,19 @@ struct FreeSpaceCount {
 // put a wall a little short of the end).
 FreeSpaceCount CountBeamsThroughWalls(const OccupancyGrid& grid, const ScanBeams& beams,
                                       const Pose2& base_pose, double margin_m, double spread_rad);
+
+// The same test inside the filter, for every particle: a negative-information term of the
+// measurement model (Probabilistic Robotics 6.3's ray-cast view of a beam, which the
+// likelihood field lacks). Of the scan's beams, returned and without a return, up to
+// max_beams evenly spaced in angle are checked at each particle, and every one that goes
+// through a wall adds -log_penalty to log_likelihood[i]. The same beams for every particle.
+// Here the turned rays also start lateral_m to either side of the sensor: near the sensor
+// the turned rays are a cell apart, and a chair or table leg that the map holds a cell
+// larger than it is (the cells its surface touches, a mapping pose a cell off) blocks all
+// three rays of a beam that passed beside it, at 0.2 m over 0.25 rad.
+void AddFreeSpaceLogLikelihoods(const OccupancyGrid& grid, const ScanBeams& beams,
+                                const ParticleSet& particles, int max_beams, double margin_m,
+                                double spread_rad, double lateral_m, double log_penalty,
+                                std::span<float> log_likelihood);
 
 }  // namespace semloc

@@ -73,9 +73,23 @@ void SemanticLocalizer::Initialize(Amcl& filter, const std::vector<SemanticObser
 
 void SemanticLocalizer::Attach(Amcl& filter, ObservationSource source) {
   source_ = std::move(source);
-  if (!NeedsFramesEveryUpdate() || !source_) return;
+  if (!source_) {  // detach
+    filter.SetExtraLogLikelihood({});
+    filter.SetInjectionSampler({});
+    return;
+  }
+  const bool frames = NeedsFramesEveryUpdate();
+  if (!frames && !params_.free_space_model) return;
   // Called inside Reweight, after the motion update: the frame of this very update.
-  filter.SetExtraLogLikelihood([this](const ParticleSet& particles, std::span<float> ll) {
+  filter.SetExtraLogLikelihood([this, frames, &filter](const ParticleSet& particles,
+                                                       std::span<float> ll) {
+    if (params_.free_space_model) {
+      AddFreeSpaceLogLikelihoods(map_->grid, filter.last_beams(), particles,
+                                 params_.free_space_beams, params_.twin_free_space_margin_m,
+                                 params_.twin_free_space_spread_rad, params_.free_space_lateral_m,
+                                 params_.free_space_log_penalty, ll);
+    }
+    if (!frames) return;
     const std::vector<SemanticObservation> frame = source_();
     ++stats_.frames;
     proposal_.SetObservations(frame);

@@ -103,8 +103,8 @@ class SemanticLocalizer {
 
   // Algorithm 2: replaces the belief of `filter` (max_particles poses) from `frame`.
   void Initialize(Amcl& filter, const std::vector<SemanticObservation>& frame);
-  // Installs the per-update hooks (d, e) on `filter`; `source` is called once per filter
-  // update. The localizer must outlive the filter's updates.
+  // Installs the per-update hooks (d, e, i) on `filter`; `source` is called once per filter
+  // update. The localizer must outlive the filter's updates. An empty source removes them.
   void Attach(Amcl& filter, ObservationSource source);
   // (g) and (f) after each filter update (nothing unless late_landmark_part or
   // ambiguity_guard is on).

@@ -126,6 +126,10 @@ const std::vector<Field<SemanticParams>>& Fields() {
               1.0, false),
       Real<P>("twin_free_space_violating_fraction", &P::twin_free_space_violating_fraction, 0.0,
               1.0, false),
+      Flag<P>("free_space_model", &P::free_space_model),
+      Integer<P>("free_space_beams", &P::free_space_beams, 1, 10000),
+      Real<P>("free_space_log_penalty", &P::free_space_log_penalty, 0.0, 100.0, false),
+      Real<P>("free_space_lateral_m", &P::free_space_lateral_m, 0.0, 1.0, false),
   };
   return fields;
 }

@@ -202,6 +202,28 @@ struct SemanticParams {
   double twin_free_space_spread_rad = 0.05;
   double twin_free_space_consistent_fraction = 0.02;
   double twin_free_space_violating_fraction = 0.1;
+  // (i) The free-space test inside the filter (free_space_evidence.h,
+  // AddFreeSpaceLogLikelihoods): at every update, free_space_beams of the scan's beams
+  // (returned and without a return, evenly spaced in angle) are checked at each particle, and
+  // each one whose ray goes through a wall of the map (the margin and turned rays of the
+  // guard's test above) lowers the particle's log-likelihood by free_space_log_penalty. The
+  // likelihood field alone lets the particles settle on a copy of a corridor whose map closes
+  // where the truth's beams went on; the guard only compares copies it has opened. Off in
+  // semantic+: measured on the 100-room hotel and the paper world, it did not raise success
+  // (notes/semantic_results.md, session 23). Defaults: 12 beams, 1/15 of the TurtleBot3
+  // file's 180; a penalty of 0.1 per beam, the scale of the laser model it is added to: in
+  // ROS amcl's likelihood-field weight log(1 + sum pz^3) one of 180 beams carries at most
+  // pz^3 / (1 + sum pz^3), about 0.27 / 40 = 0.007 for a scan that fits, and each checked beam
+  // stands for 15 of them. (1.0 per beam, the scale of the product form's log pz, outweighed
+  // the whole scan and collapsed the belief onto copies within 10-20 updates.)
+  bool free_space_model = false;
+  int free_space_beams = 12;
+  double free_space_log_penalty = 0.1;
+  // The turned rays of the filter's test start this far to either side of the sensor
+  // (free_space_evidence.h): a table leg 0.2 m from the robot, held a cell larger in the map,
+  // blocks the beams beside it 0.25 rad wide with turned rays alone (a trace of paper-world
+  // seed 3, trial 22, notes/semantic_results.md, session 23). 0.1 m: two map cells.
+  double free_space_lateral_m = 0.1;
 };
 
 // Algorithm 2 as the paper runs it (all switches off).

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -113,6 +114,65 @@ TEST(FreeSpaceEvidence, AnUnknownCellOrTheMapsEdgeSaysNothing) {
   // A reading shorter than the margin has no ray to check.
   c = CountBeamsThroughWalls(open.grid, Beams({{0.15, 0.0}}, {}), pose, kMarginM, kSpreadRad);
   EXPECT_EQ(c.checked, 0);
+}
+
+// The filter's form (AddFreeSpaceLogLikelihoods): each particle loses log_penalty per checked
+// beam that goes through a wall at its pose, and only max_beams beams, evenly spaced in
+// angle over the returned and the free ones, are checked.
+TEST(FreeSpaceEvidence, TheFiltersTermCountsTheBeamsThroughWallsAtEachParticle) {
+  Hall h;
+  h.Fill(3.0, 1.0, 3.1, 3.0, kCellOccupied);  // the wall across the hall, as above
+  // Four free rays ahead and four readings 2.3 m ahead (0.3 m beyond the wall), all within
+  // +-0.2 rad.
+  const ScanBeams beams =
+      Beams({{2.3, -0.15}, {2.3, -0.05}, {2.3, 0.05}, {2.3, 0.15}}, {-0.2, -0.1, 0.1, 0.2});
+  ParticleSet particles;
+  particles.Resize(3);
+  particles.SetPose(0, {1.0, 2.0, 0.0});   // facing the wall 2 m ahead: all 8 go through
+  particles.SetPose(1, {1.0, 2.0, M_PI});  // facing back: none
+  particles.SetPose(2, {3.5, 2.0, 0.0});   // beyond the wall: none
+  const double penalty = 0.75;
+  std::vector<float> ll(3, -1.0f);
+  AddFreeSpaceLogLikelihoods(h.grid, beams, particles, 100, kMarginM, kSpreadRad, 0.0, penalty, ll);
+  EXPECT_FLOAT_EQ(ll[0], -1.0f - 8 * 0.75f);
+  EXPECT_FLOAT_EQ(ll[1], -1.0f);
+  EXPECT_FLOAT_EQ(ll[2], -1.0f);
+  // The same as counting the beams one pose at a time.
+  EXPECT_EQ(
+      CountBeamsThroughWalls(h.grid, beams, particles.Pose(0), kMarginM, kSpreadRad).through_walls,
+      8);
+  // Three of the eight checked: the penalty of three.
+  std::fill(ll.begin(), ll.end(), 0.0f);
+  AddFreeSpaceLogLikelihoods(h.grid, beams, particles, 3, kMarginM, kSpreadRad, 0.0, penalty, ll);
+  EXPECT_FLOAT_EQ(ll[0], -3 * 0.75f);
+  EXPECT_FLOAT_EQ(ll[1], 0.0f);
+  // Only the readings that end on the wall: nothing goes through it.
+  std::fill(ll.begin(), ll.end(), 0.0f);
+  AddFreeSpaceLogLikelihoods(h.grid, Beams({{2.0, -0.1}, {2.0, 0.0}, {2.0, 0.1}}, {}), particles,
+                             12, kMarginM, kSpreadRad, 0.0, penalty, ll);
+  EXPECT_FLOAT_EQ(ll[0], 0.0f);
+  // The turned rays started 0.1 m to either side still meet a wall across the hall.
+  std::fill(ll.begin(), ll.end(), 0.0f);
+  AddFreeSpaceLogLikelihoods(h.grid, beams, particles, 100, kMarginM, kSpreadRad, 0.1, penalty, ll);
+  EXPECT_FLOAT_EQ(ll[0], -8 * 0.75f);
+}
+
+TEST(FreeSpaceEvidence, TheFiltersTermLetsABeamPassBesideALegNearTheSensor) {
+  // A leg held as two by two cells (0.1 m) 0.2 m ahead: a free ray that the real leg let
+  // pass just beside it meets the map's cells, and so do its rays turned by 0.05 rad, 0.01 m
+  // away there. Started 0.1 m to either side, one of the turned rays passes.
+  Hall h;
+  h.Fill(1.2, 1.95, 1.3, 2.05, kCellOccupied);
+  ParticleSet particles;
+  particles.Resize(1);
+  particles.SetPose(0, {1.0, 2.0, 0.0});
+  const ScanBeams beside = Beams({}, {0.0});
+  std::vector<float> ll(1, 0.0f);
+  AddFreeSpaceLogLikelihoods(h.grid, beside, particles, 12, kMarginM, kSpreadRad, 0.0, 1.0, ll);
+  EXPECT_FLOAT_EQ(ll[0], -1.0f);
+  ll[0] = 0.0f;
+  AddFreeSpaceLogLikelihoods(h.grid, beside, particles, 12, kMarginM, kSpreadRad, 0.1, 1.0, ll);
+  EXPECT_FLOAT_EQ(ll[0], 0.0f);
 }
 
 }  // namespace

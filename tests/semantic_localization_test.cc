@@ -82,11 +82,13 @@ TEST(SemanticParams, PaperDefaultsAndSemanticPlusSwitches) {
   EXPECT_TRUE(paper.paper_ring);
   EXPECT_FALSE(paper.heading_from_bearing || paper.ring_agreement || paper.reject_blocked ||
                paper.measurement_model || paper.semantic_recovery || paper.ambiguity_guard ||
-               paper.late_landmark_part || paper.initial_weights);
+               paper.late_landmark_part || paper.initial_weights || paper.free_space_model);
   const SemanticParams plus = SemanticPlusParams();
   EXPECT_TRUE(plus.heading_from_bearing && plus.ring_agreement && plus.reject_blocked &&
               plus.measurement_model && plus.semantic_recovery && plus.ambiguity_guard &&
               plus.late_landmark_part && plus.initial_weights);
+  // Switch i is measured but not on in semantic+ (notes/semantic_results.md, session 23).
+  EXPECT_FALSE(plus.free_space_model);
   EXPECT_NO_THROW(CheckSemanticParams(paper, "code"));
   EXPECT_NO_THROW(CheckSemanticParams(plus, "code"));
 }

@@ -1,6 +1,7 @@
 // Honesty under ambiguity (issue 6, switch f): the landmark map's rigid self-similarities
 // (localization/landmark_symmetry.h) and the twin guard of semantic+ that keeps them as
-// hypotheses beside the filter (localization/semantic_localizer.h).
+// hypotheses beside the filter (localization/semantic_localizer.h); and on the same drawn halls,
+// the free-space test inside the filter (switch i).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -399,7 +400,9 @@ struct ClosedHallRun {
   double reported_max_weight = 0.0;
 };
 
-ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio, bool second_open_hall = false) {
+// The halls' map: the open lower hall (y 0-2), the upper one closed at x = 4 (y 10-12), and
+// with second_open_hall another open one at y 20-22.
+std::shared_ptr<const AmclMap> OpenAndClosedHalls(bool second_open_hall) {
   OccupancyGrid g(200, 500, 0.05, Pose2{-1.0, -1.0, 0.0}, kCellUnknown);
   std::vector<double> halls = {0.0, 10.0};
   if (second_open_hall) halls.push_back(20.0);
@@ -414,7 +417,24 @@ ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio, bool second_open
       if (c.x > 4.0 && c.x < 4.1 && c.y > 10.0 && c.y < 12.0) g.At(x, y) = kCellOccupied;
     }
   }
-  const auto map = MakeAmclMap(g, 2.0);
+  return MakeAmclMap(g, 2.0);
+}
+
+// `updates` filter updates (and the localizer's after each) with scans simulated at a robot
+// standing at `truth`.
+void UpdateStandingAt(const Pose2& truth, int updates, const AmclMap& map, Rng& rng, Amcl& filter,
+                      SemanticLocalizer& localizer) {
+  amcl_testing::ScanSpec spec;
+  const OdometryReading odom{0.0, Pose2{}, 0.0, 0.0};
+  for (int k = 0; k < updates; ++k) {
+    filter.ForceUpdate();
+    filter.Update(odom, amcl_testing::SimulateScan(map.grid, truth, spec, rng));
+    localizer.AfterUpdate(filter);
+  }
+}
+
+ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio, bool second_open_hall = false) {
+  const auto map = OpenAndClosedHalls(second_open_hall);
   AmclParams ap;
   ap.max_particles = 1000;
   Amcl filter(map, ap, 3);
@@ -427,13 +447,7 @@ ClosedHallRun BelieveTheClosedHall(double free_space_log_ratio, bool second_open
   std::vector<Pose2> poses;
   AppendAround(believed, 1000, rng, &poses);
   filter.SetParticles(poses);
-  amcl_testing::ScanSpec spec;
-  const OdometryReading odom{0.0, Pose2{}, 0.0, 0.0};
-  for (int k = 0; k < 8; ++k) {
-    filter.ForceUpdate();
-    filter.Update(odom, amcl_testing::SimulateScan(map->grid, truth, spec, rng));
-    localizer.AfterUpdate(filter);
-  }
+  UpdateStandingAt(truth, 8, *map, rng, filter, localizer);
   ClosedHallRun run;
   run.error_m = PositionError(localizer.ReportedCluster(filter).mean, truth);
   run.grid_twins = localizer.stats().grid_twins;
@@ -464,6 +478,49 @@ TEST(TwinGuard, FreeSpaceTellsAnOpenHallFromOneClosedByAWall) {
   EXPECT_GE(with.grid_twins, 1);
   EXPECT_EQ(with.switches, 1);
   EXPECT_LT(with.error_m, 0.3);  // moved to the truth
+}
+
+// Switch i, the free-space test inside the filter: half the particles in the open hall at the
+// truth, half at the same place in the closed one, which the likelihood field cannot tell
+// apart. With the paper's Algorithm 2 (every switch of semantic+ off, no camera) the share in
+// the open hall wanders about a half; with the free-space model the particles in the closed
+// hall, whose beams ahead go through its cross wall, lose at every update. The share after
+// `updates` updates.
+double OpenHallShareAfter(int updates, bool free_space_model, double log_penalty = -1.0) {
+  const auto map = OpenAndClosedHalls(false);
+  AmclParams ap;
+  ap.min_particles = ap.max_particles = 1000;
+  Amcl filter(map, ap, 3);
+  SemanticParams sp = PaperSemanticParams();
+  sp.free_space_model = free_space_model;
+  if (log_penalty >= 0.0) sp.free_space_log_penalty = log_penalty;
+  SemanticLocalizer localizer(std::make_shared<const LandmarkMap>(), map, sp, 5);
+  localizer.Attach(filter, [] { return std::vector<SemanticObservation>{}; });
+  const Pose2 truth{2.0, 1.0, 0.0}, copy{2.0, 11.0, 0.0};
+  Rng rng(11);
+  std::vector<Pose2> poses;
+  AppendAround(truth, 500, rng, &poses);
+  AppendAround(copy, 500, rng, &poses);
+  filter.SetParticles(poses);
+  UpdateStandingAt(truth, updates, *map, rng, filter, localizer);
+  const ParticleSet& p = filter.particles();
+  double open = 0.0, total = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    total += p.weight[i];
+    if (p.y_m[i] < 5.0) open += p.weight[i];
+  }
+  return open / total;
+}
+
+TEST(FreeSpaceModel, TheParticlesLeaveTheCopyOfAHallThatAWallCloses) {
+  const double without = OpenHallShareAfter(48, false);
+  EXPECT_GT(without, 0.2);
+  EXPECT_LT(without, 0.8);
+  // The default penalty (0.1 per beam, on the scale of ROS's flat likelihood-field weight)
+  // needs a few dozen updates; the product form's scale (1.0) a few.
+  EXPECT_GT(OpenHallShareAfter(48, true), 0.97);
+  EXPECT_LT(OpenHallShareAfter(4, true), 0.9);
+  EXPECT_GT(OpenHallShareAfter(8, true, 1.0), 0.99);
 }
 
 TEST(TwinGuard, ATwinOpenedLateIsScoredOnThePlaceTheRobotCameFrom) {
