@@ -61,6 +61,18 @@ class WallTest {
            world_blocked(x + ox, y + oy, b.c_hi, b.s_hi);
   }
 
+  // The same from the beam's world angle, each ray's direction by its own sine and cosine:
+  // the twin guard's form (session 22), kept to the bit so that its evidence, and every
+  // trial measured with it, stays as it was.
+  bool ThroughAtAngle(float x, float y, double angle_rad, double spread_rad,
+                      const CheckedBeam& b) const {
+    const auto at = [&](double a) {
+      return Blocked(x, y, static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)),
+                     b.length_m);
+    };
+    return at(angle_rad) && at(angle_rad - spread_rad) && at(angle_rad + spread_rad);
+  }
+
  private:
   // Whether the ray along the unit world direction (dx, dy) meets an occupied cell within
   // len (the cell entry point nudged by a hundredth of a cell into the cell that stopped the
@@ -84,12 +96,12 @@ FreeSpaceCount CountBeamsThroughWalls(const OccupancyGrid& grid, const ScanBeams
   FreeSpaceCount count;
   const Pose2 sensor = base_pose.Compose(beams.sensor_pose);
   const float x = static_cast<float>(sensor.x), y = static_cast<float>(sensor.y);
-  const float c = static_cast<float>(std::cos(sensor.yaw_rad));
-  const float s = static_cast<float>(std::sin(sensor.yaw_rad));
   const WallTest test(grid);
   for (const CheckedBeam& b : BeamsToCheck(beams, margin_m, spread_rad)) {
     ++count.checked;
-    if (test.Through(x, y, c, s, b)) ++count.through_walls;
+    if (test.ThroughAtAngle(x, y, base_pose.yaw_rad + b.angle_rad, spread_rad, b)) {
+      ++count.through_walls;
+    }
   }
   return count;
 }
