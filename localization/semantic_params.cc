@@ -27,6 +27,7 @@ SemanticParams SemanticPlusParams() {
   p.ambiguity_guard = true;
   p.grid_twins = true;
   p.estimate_hysteresis = true;
+  p.free_space_model = true;
   return p;
 }
 

@@ -208,10 +208,10 @@ struct SemanticParams {
   // each one whose ray goes through a wall of the map (the margin and turned rays of the
   // guard's test above) lowers the particle's log-likelihood by free_space_log_penalty. The
   // likelihood field alone lets the particles settle on a copy of a corridor whose map closes
-  // where the truth's beams went on; the guard only compares copies it has opened. Off in
-  // semantic+: measured on the 100-room hotel and the paper world, it did not raise success
-  // (notes/semantic_results.md, session 23). Defaults: 12 beams, 1/15 of the TurtleBot3
-  // file's 180; a penalty of 0.1 per beam, the scale of the laser model it is added to: in
+  // where the truth's beams went on; the guard only compares copies it has opened. On in
+  // semantic+ since session 23: 290 of 300 on the 100-room hotel against 284 without, 593 of
+  // 600 on the paper world against 592 (notes/semantic_results.md). Defaults: 12 beams, 1/15
+  // of the TurtleBot3 file's 180; a penalty of 0.1 per beam, the scale of the laser model it is added to: in
   // ROS amcl's likelihood-field weight log(1 + sum pz^3) one of 180 beams carries at most
   // pz^3 / (1 + sum pz^3), about 0.27 / 40 = 0.007 for a scan that fits, and each checked beam
   // stands for 15 of them. (1.0 per beam, the scale of the product form's log pz, outweighed

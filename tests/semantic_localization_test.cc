@@ -86,9 +86,7 @@ TEST(SemanticParams, PaperDefaultsAndSemanticPlusSwitches) {
   const SemanticParams plus = SemanticPlusParams();
   EXPECT_TRUE(plus.heading_from_bearing && plus.ring_agreement && plus.reject_blocked &&
               plus.measurement_model && plus.semantic_recovery && plus.ambiguity_guard &&
-              plus.late_landmark_part && plus.initial_weights);
-  // Switch i is measured but not on in semantic+ (notes/semantic_results.md, session 23).
-  EXPECT_FALSE(plus.free_space_model);
+              plus.late_landmark_part && plus.initial_weights && plus.free_space_model);
   EXPECT_NO_THROW(CheckSemanticParams(paper, "code"));
   EXPECT_NO_THROW(CheckSemanticParams(plus, "code"));
 }
