@@ -51,7 +51,7 @@ class WallTest {
   // The sensor at (x, y) with heading (cos_yaw, sin_yaw) in the world. The turned rays start
   // lateral_m to the beam's right (-spread) and left (+spread) of the sensor.
   bool Through(float x, float y, float cos_yaw, float sin_yaw, const CheckedBeam& b,
-               float lateral_m = 0.0f) const {
+               float lateral_m) const {
     const float wc = cos_yaw * b.c - sin_yaw * b.s, ws = sin_yaw * b.c + cos_yaw * b.s;
     const float ox = -ws * lateral_m, oy = wc * lateral_m;  // the beam's left, lateral_m long
     const auto world_blocked = [&](float sx, float sy, float c, float s) {
